@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(keybake VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(KEYBAKE_TESTS "Build the test suite" ON)
+option(KEYBAKE_WERROR "Treat warnings in keybake's own code as errors" OFF)
+
+find_package(Threads REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(CLI11 QUIET)
+
+set(KB_WARNINGS -Wall -Wextra -Wshadow -Wno-unused-parameter)
+if(KEYBAKE_WERROR)
+  list(APPEND KB_WARNINGS -Werror)
+endif()
+
+# core + io: everything but the command line.
+file(GLOB KB_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+file(GLOB KB_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
+add_library(keybake_lib STATIC ${KB_CORE_SOURCES} ${KB_IO_SOURCES})
+target_include_directories(keybake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(keybake_lib PRIVATE ${KB_WARNINGS})
+target_link_libraries(keybake_lib PUBLIC Threads::Threads PRIVATE OpenMeshCore)
+target_compile_definitions(keybake_lib PUBLIC KEYBAKE_VERSION="${PROJECT_VERSION}")
+
+file(GLOB KB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(keybake ${KB_CLI_SOURCES})
+target_compile_options(keybake PRIVATE ${KB_WARNINGS})
+target_link_libraries(keybake PRIVATE keybake_lib)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(keybake PRIVATE CLI11::CLI11)
+endif()
+
+# Writes the shipped sample (samples/wave) from the procedural figure in tests/support.
+add_executable(keybake-make-sample tools/make_sample.cpp tests/support/figure.cpp)
+target_link_libraries(keybake-make-sample PRIVATE keybake_lib)
+
+if(KEYBAKE_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE KB_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
+  add_executable(keybake_tests ${KB_TEST_SOURCES} tests/support/figure.cpp
+                               tests/support/fixtures.cpp)
+  target_compile_options(keybake_tests PRIVATE ${KB_WARNINGS})
+  target_link_libraries(keybake_tests PRIVATE keybake_lib OpenMeshCore GTest::gtest_main)
+  target_compile_definitions(keybake_tests PRIVATE
+    KEYBAKE_EXE="$<TARGET_FILE:keybake>"
+    KEYBAKE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_dependencies(keybake_tests keybake)
+  include(GoogleTest)
+  gtest_discover_tests(keybake_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,36 @@
+#pragma once
+// A pose mesh: positions, optional vertex colours, polygon faces. Vertex order and
+// count are exactly those of the file; faces are kept as the polygons they were.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kb {
+
+struct Mesh {
+    std::vector<float> positions;  // #V by 3, xyz interleaved
+    std::vector<float> colors;     // #V by 4, RGBA in [0,1]; empty when the file has none
+    // Polygon faces in CSR form: face f has vertices face_indices[face_offsets[f] ..
+    // face_offsets[f+1]). face_offsets has face_count()+1 entries (or is empty: no faces).
+    std::vector<uint32_t> face_offsets;
+    std::vector<uint32_t> face_indices;
+
+    size_t vertex_count() const { return positions.size() / 3; }
+    size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
+    bool has_colors() const { return !colors.empty(); }
+};
+
+// Axis-aligned bounds of positions; {0,0,0},{0,0,0} for an empty mesh.
+struct Bounds {
+    float min[3] = {0, 0, 0};
+    float max[3] = {0, 0, 0};
+    double diagonal() const;
+};
+Bounds mesh_bounds(const float* positions, size_t vertex_count);
+
+// Describes the first difference between the face lists of a and b ("face count 12 vs
+// 10", "face 17 differs"), or returns an empty string when they are identical.
+std::string face_difference(const Mesh& a, const Mesh& b);
+
+}  // namespace kb

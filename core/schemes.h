@@ -1,0 +1,30 @@
+#pragma once
+// Interpolation schemes as weights (SPEC §2, §4): the frame at time t is
+// F(t) = sum_k w_k(t) K_k with sum_k w_k = 1. Every scheme but `bezier` has at most 4
+// non-zero weights.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace kb {
+
+enum class Scheme { bezier2, bezier2_through, bezier, linear, catmull_rom, bspline };
+
+struct KeyWeight {
+    uint32_t key;   // keyframe index
+    double weight;  // may be negative (catmull-rom, bezier2-through)
+};
+
+// The scheme's name as on the command line ("bezier2-through").
+const char* scheme_name(Scheme scheme);
+std::optional<Scheme> parse_scheme(const std::string& name);
+// All names, in the order of the enum.
+std::vector<std::string> scheme_names();
+
+// The weights of the keyframes for time t. `times` are the keyframe times (strictly
+// increasing, at least 2). t is clamped to [times.front(), times.back()]. Entries are in
+// increasing key order; zero weights may be left out.
+std::vector<KeyWeight> scheme_weights(Scheme scheme, const std::vector<double>& times, double t);
+
+}  // namespace kb

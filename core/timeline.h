@@ -1,0 +1,40 @@
+#pragma once
+// Keyframe times and frame times (SPEC §3).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace kb {
+
+struct Timeline {
+    std::vector<double> key_times;  // strictly increasing, one per keyframe
+    double fps = 30;
+
+    // N = floor((t_last - t_0) * fps + 1e-9) + 1
+    int64_t frame_count() const;
+    // t_f = t_0 + f / fps
+    double frame_time(int64_t f) const { return key_times.front() + double(f) / fps; }
+};
+
+// Uniform times t_k = k * D / (p - 1); D defaults to 0.2 s * (p - 1) when duration <= 0.
+std::vector<double> uniform_key_times(size_t keyframes, double duration);
+
+// Builds and validates a timeline. `times` empty -> uniform over `duration` (<= 0 means
+// the default). Throws InputError for p < 2, a wrong count, non-increasing or non-finite
+// times, or fps that is not a finite number > 0 (or too large to count frames).
+Timeline make_timeline(size_t keyframes, double duration, const std::vector<double>& times,
+                       double fps);
+
+// Parses "0,0.25,0.4" (commas and/or whitespace). Throws InputError naming `source`.
+std::vector<double> parse_times(const std::string& text, const std::string& source);
+
+// Global frame range [first, last) from "A:B" (either side may be empty). B is clipped to
+// frame_count; A >= frame_count or A > B is an InputError. Empty spec = all frames.
+struct FrameRange {
+    int64_t first = 0;
+    int64_t last = 0;  // exclusive
+    int64_t count() const { return last - first; }
+};
+FrameRange parse_frame_range(const std::string& spec, int64_t frame_count);
+
+}  // namespace kb

@@ -1,0 +1,111 @@
+#include "tests/support/fixtures.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace kb::test {
+
+std::string scratch_dir(const std::string& name) {
+    const char* tmp = std::getenv("TMPDIR");
+    std::filesystem::path dir = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
+                                ("keybake-test-" + std::to_string(getpid())) / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir.string();
+}
+
+void write_file(const std::string& path, const std::string& bytes) {
+    std::ofstream f(path, std::ios::binary);
+    f.write(bytes.data(), std::streamsize(bytes.size()));
+    if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot read " + path);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+RunResult run_keybake(const std::vector<std::string>& args) {
+    int out_pipe[2], err_pipe[2];
+    if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
+    pid_t pid = fork();
+    if (pid == 0) {
+        dup2(out_pipe[1], 1);
+        dup2(err_pipe[1], 2);
+        close(out_pipe[0]);
+        close(err_pipe[0]);
+        std::vector<char*> argv;
+        std::string exe = KEYBAKE_EXE;
+        argv.push_back(exe.data());
+        std::vector<std::string> copy = args;
+        for (auto& a : copy) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(exe.c_str(), argv.data());
+        _exit(127);
+    }
+    close(out_pipe[1]);
+    close(err_pipe[1]);
+    RunResult r;
+    pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+    std::string* sinks[2] = {&r.out, &r.err};
+    int open_count = 2;
+    char buf[65536];
+    while (open_count > 0) {
+        if (poll(fds, 2, -1) < 0) break;
+        for (int i = 0; i < 2; ++i) {
+            if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            ssize_t n = read(fds[i].fd, buf, sizeof buf);
+            if (n > 0) {
+                sinks[i]->append(buf, size_t(n));
+            } else {
+                close(fds[i].fd);
+                fds[i].fd = -1;
+                --open_count;
+            }
+        }
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return r;
+}
+
+void write_test_ply(const std::string& path, const Mesh& mesh) {
+    std::string s = "ply\nformat binary_little_endian 1.0\ncomment keybake test fixture\n";
+    s += "element vertex " + std::to_string(mesh.vertex_count()) + "\n";
+    s += "property float x\nproperty float y\nproperty float z\n";
+    if (mesh.has_colors())
+        s += "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
+    s += "element face " + std::to_string(mesh.face_count()) + "\n";
+    s += "property list uchar int vertex_indices\nend_header\n";
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+        s.append(reinterpret_cast<const char*>(&mesh.positions[3 * v]), 12);
+        if (mesh.has_colors())
+            for (int c = 0; c < 4; ++c)
+                s.push_back(char(std::lround(mesh.colors[4 * v + c] * 255.0f)));
+    }
+    for (size_t f = 0; f < mesh.face_count(); ++f) {
+        uint32_t a = mesh.face_offsets[f], b = mesh.face_offsets[f + 1];
+        s.push_back(char(b - a));
+        for (uint32_t i = a; i < b; ++i) {
+            int32_t idx = int32_t(mesh.face_indices[i]);
+            s.append(reinterpret_cast<const char*>(&idx), 4);
+        }
+    }
+    write_file(path, s);
+}
+
+}  // namespace kb::test

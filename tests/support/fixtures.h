@@ -1,0 +1,28 @@
+#pragma once
+// Helpers shared by the tests: scratch directories, files, running the keybake binary.
+#include <string>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace kb::test {
+
+// A fresh, empty directory for one test (under $TMPDIR or /tmp), removed first if it exists.
+std::string scratch_dir(const std::string& name);
+
+void write_file(const std::string& path, const std::string& bytes);
+std::string read_file(const std::string& path);
+
+struct RunResult {
+    int code = -1;  // exit status; 128+signal when killed
+    std::string out;
+    std::string err;
+};
+// Runs the built keybake binary with `args` (no shell involved).
+RunResult run_keybake(const std::vector<std::string>& args);
+
+// Writes a mesh as a binary little-endian PLY with float xyz, uchar RGBA colours when
+// present and `list uchar int vertex_indices` faces. Independent of io/'s writers.
+void write_test_ply(const std::string& path, const Mesh& mesh);
+
+}  // namespace kb::test
