@@ -13,7 +13,10 @@ option(KEYBAKE_WERROR "Treat warnings in keybake's own code as errors" OFF)
 
 find_package(Threads REQUIRED)
 find_package(OpenMesh REQUIRED)
-find_package(CLI11 QUIET)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)
 
 set(KB_WARNINGS -Wall -Wextra -Wshadow -Wno-unused-parameter)
 if(KEYBAKE_WERROR)
@@ -26,16 +29,14 @@ file(GLOB KB_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(keybake_lib STATIC ${KB_CORE_SOURCES} ${KB_IO_SOURCES})
 target_include_directories(keybake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(keybake_lib PRIVATE ${KB_WARNINGS})
-target_link_libraries(keybake_lib PUBLIC Threads::Threads PRIVATE OpenMeshCore)
+target_link_libraries(keybake_lib PUBLIC Threads::Threads
+                      PRIVATE OpenMeshCore TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
 target_compile_definitions(keybake_lib PUBLIC KEYBAKE_VERSION="${PROJECT_VERSION}")
 
 file(GLOB KB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(keybake ${KB_CLI_SOURCES})
 target_compile_options(keybake PRIVATE ${KB_WARNINGS})
-target_link_libraries(keybake PRIVATE keybake_lib)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(keybake PRIVATE CLI11::CLI11)
-endif()
+target_link_libraries(keybake PRIVATE keybake_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # Writes the shipped sample (samples/wave) from the procedural figure in tests/support.
 add_executable(keybake-make-sample tools/make_sample.cpp tests/support/figure.cpp)
@@ -48,7 +49,8 @@ if(KEYBAKE_TESTS)
   add_executable(keybake_tests ${KB_TEST_SOURCES} tests/support/figure.cpp
                                tests/support/fixtures.cpp)
   target_compile_options(keybake_tests PRIVATE ${KB_WARNINGS})
-  target_link_libraries(keybake_tests PRIVATE keybake_lib OpenMeshCore GTest::gtest_main)
+  target_link_libraries(keybake_tests PRIVATE keybake_lib OpenMeshCore TinyGLTF::TinyGLTF
+                                            nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(keybake_tests PRIVATE
     KEYBAKE_EXE="$<TARGET_FILE:keybake>"
     KEYBAKE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -17,6 +17,7 @@ struct RunResult {
     int code = -1;  // exit status; 128+signal when killed
     std::string out;
     std::string err;
+    long max_rss_kib = 0;  // peak resident memory of the run
 };
 // Runs the built keybake binary with `args` (no shell involved).
 RunResult run_keybake(const std::vector<std::string>& args);

@@ -1,0 +1,75 @@
+#include <algorithm>
+
+#include "core/backend.h"
+#include "core/blend.h"
+#include "core/thread_pool.h"
+
+namespace kb {
+
+namespace {
+
+template <int N>
+void blend_fixed_range(const float* const* keys, const float* weights, float* __restrict out,
+                       size_t begin, size_t end) {
+    const float* k[N];
+    float w[N];
+    for (int j = 0; j < N; ++j) k[j] = keys[j], w[j] = weights[j];
+    for (size_t i = begin; i < end; ++i) out[i] = blend_fixed<N>(k, w, i);
+}
+
+class CpuBackend final : public Backend {
+public:
+    CpuBackend(const PoseSet& poses, ThreadPool& pool) : poses_(poses), pool_(pool) {}
+
+    std::string name() const override { return "cpu"; }
+
+    void blend(const std::vector<KeyWeight>& weights, float* positions, float* colors) override {
+        blend_arrays(poses_.positions, weights, positions);
+        if (colors && poses_.blends_colors()) blend_arrays(poses_.colors, weights, colors);
+    }
+
+private:
+    void blend_arrays(const std::vector<std::vector<float>>& arrays,
+                      const std::vector<KeyWeight>& weights, float* out) {
+        keys_.clear();
+        w_.clear();
+        for (const KeyWeight& kw : weights) {
+            keys_.push_back(arrays[kw.key].data());
+            w_.push_back(float(kw.weight));
+        }
+        size_t n = arrays[0].size();
+        // Chunks of at least 64k floats (256 KiB) so small meshes do not pay for threads.
+        size_t chunk = std::max<size_t>(size_t(1) << 16, n / size_t(4 * pool_.thread_count()) + 1);
+        chunk = (chunk + 15) & ~size_t(15);
+        size_t tasks = (n + chunk - 1) / chunk;
+        pool_.run(tasks, [&](size_t t) {
+            blend_range(keys_.data(), w_.data(), int(w_.size()), out, t * chunk,
+                        std::min(n, (t + 1) * chunk));
+        });
+    }
+
+    const PoseSet& poses_;
+    ThreadPool& pool_;
+    std::vector<const float*> keys_;
+    std::vector<float> w_;
+};
+
+}  // namespace
+
+void blend_range(const float* const* keys, const float* weights, int count, float* out,
+                 size_t begin, size_t end) {
+    switch (count) {
+        case 1: return blend_fixed_range<1>(keys, weights, out, begin, end);
+        case 2: return blend_fixed_range<2>(keys, weights, out, begin, end);
+        case 3: return blend_fixed_range<3>(keys, weights, out, begin, end);
+        case 4: return blend_fixed_range<4>(keys, weights, out, begin, end);
+        default:
+            for (size_t i = begin; i < end; ++i) out[i] = blend_any(keys, weights, count, i);
+    }
+}
+
+std::unique_ptr<Backend> make_cpu_backend(const PoseSet& poses, ThreadPool& pool) {
+    return std::make_unique<CpuBackend>(poses, pool);
+}
+
+}  // namespace kb

@@ -1,0 +1,44 @@
+#pragma once
+// Consumers of baked frames: the file writers in io/ and the renderer in render/.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/pose_set.h"
+#include "core/schemes.h"
+#include "core/timeline.h"
+
+namespace kb {
+
+// What every sink may need to know about the whole bake, given once before the frames.
+struct BakeContext {
+    const PoseSet& poses;
+    const Timeline& timeline;
+    Scheme scheme;
+    FrameRange range;
+};
+
+struct Frame {
+    int64_t index;                         // global frame number
+    double time;                           // seconds
+    const std::vector<KeyWeight>& weights; // the scheme's weights at `time`
+    const float* positions;                // #V by 3, or null when no sink asked for them
+    const float* colors;                   // #V by 4 (blended or pose 0's), or null
+};
+
+class FrameSink {
+public:
+    virtual ~FrameSink() = default;
+    // False for sinks that use only the weights (glTF): the bake loop then blends nothing.
+    virtual bool needs_positions() const { return true; }
+    virtual void begin(const BakeContext& context) {}
+    // Frames arrive in increasing order, one call at a time (not necessarily from the
+    // thread that called begin).
+    virtual void write_frame(const Frame& frame) = 0;
+    // All frames written: make outputs final. Not called when the bake fails.
+    virtual void finish() {}
+    // The files this sink has made final so far.
+    virtual std::vector<std::string> outputs() const { return {}; }
+};
+
+}  // namespace kb

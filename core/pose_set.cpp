@@ -1,0 +1,48 @@
+#include "core/pose_set.h"
+
+#include "core/error.h"
+
+namespace kb {
+
+std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
+    if (set.positions.empty()) {
+        set.names.push_back(name);
+        set.positions.push_back(std::move(mesh.positions));
+        if (mesh.has_colors()) set.colors.push_back(std::move(mesh.colors));
+        set.face_offsets = std::move(mesh.face_offsets);
+        set.face_indices = std::move(mesh.face_indices);
+        return {};
+    }
+    const std::string& first = set.names.front();
+    if (mesh.vertex_count() != set.vertex_count())
+        throw InputError(name + ": vertex count " + std::to_string(mesh.vertex_count()) +
+                         " vs " + std::to_string(set.vertex_count()) + " in " + first +
+                         " (all poses must share vertices and faces)");
+    Mesh shared;
+    shared.face_offsets.swap(set.face_offsets);
+    shared.face_indices.swap(set.face_indices);
+    std::string diff = face_difference(shared, mesh);
+    shared.face_offsets.swap(set.face_offsets);
+    shared.face_indices.swap(set.face_indices);
+    if (!diff.empty())
+        throw InputError(name + ": " + diff + " from " + first +
+                         " (all poses must share vertices and faces)");
+
+    // colors.size() == index exactly while every pose so far had colours.
+    std::string warning;
+    size_t index = set.positions.size();
+    bool every_pose_had_colors = set.colors.size() == index;
+    if (every_pose_had_colors && mesh.has_colors()) {
+        set.colors.push_back(std::move(mesh.colors));
+    } else if (every_pose_had_colors) {
+        set.colors.resize(1);
+        warning = name + ": no vertex colours; using " + first + "'s colours for every frame";
+    } else if (mesh.has_colors() && set.colors.empty()) {
+        warning = name + ": vertex colours ignored (" + first + " has none)";
+    }
+    set.names.push_back(name);
+    set.positions.push_back(std::move(mesh.positions));
+    return warning;
+}
+
+}  // namespace kb

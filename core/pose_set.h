@@ -1,0 +1,33 @@
+#pragma once
+// The keyframes of one bake: every pose's positions (and colours), one shared face list.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace kb {
+
+struct PoseSet {
+    std::vector<std::string> names;             // one per keyframe (the input paths)
+    std::vector<std::vector<float>> positions;  // one #V by 3 array per keyframe
+    // Colours: one #V by 4 array per keyframe when every pose has them (blended), one array
+    // (pose 0's, used for every frame) when only some do, or none.
+    std::vector<std::vector<float>> colors;
+    std::vector<uint32_t> face_offsets;  // shared faces, CSR as in Mesh
+    std::vector<uint32_t> face_indices;
+
+    size_t keyframe_count() const { return positions.size(); }
+    size_t vertex_count() const { return positions.empty() ? 0 : positions[0].size() / 3; }
+    size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
+    bool has_colors() const { return !colors.empty(); }
+    bool blends_colors() const { return colors.size() > 1; }
+};
+
+// Adds `mesh` as the next keyframe. The first pose defines vertex count and faces; a later
+// pose that differs throws InputError naming `name`, the first pose and how they differ
+// ("vertex count 5124 vs 5120", "face 17 differs"). Returns a warning to print (or "")
+// when colours are present in some poses but not all (the set falls back to pose 0's).
+std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name);
+
+}  // namespace kb

@@ -1,0 +1,98 @@
+#include "io/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace kb {
+
+namespace {
+constexpr size_t kBufferSize = size_t(1) << 20;
+
+mode_t default_file_mode() {
+    mode_t mask = umask(0);
+    umask(mask);
+    return 0666 & ~mask;
+}
+}  // namespace
+
+void create_directories(const std::string& dir) {
+    if (dir.empty()) return;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw OutputError(dir + ": cannot create directory: " + ec.message());
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+    std::filesystem::path p(path_);
+    std::string dir = p.parent_path().string();
+    create_directories(dir);
+    temp_ = (dir.empty() ? std::string() : dir + "/") + "." + p.filename().string() +
+            ".kbtmp-XXXXXX";
+    fd_ = mkostemp(temp_.data(), O_CLOEXEC);
+    if (fd_ < 0) {
+        int e = errno;
+        temp_.clear();
+        throw OutputError(path_ + ": cannot create file: " + std::strerror(e));
+    }
+    fchmod(fd_, default_file_mode());
+    buffer_.reserve(kBufferSize);
+}
+
+AtomicFile::~AtomicFile() {
+    if (fd_ >= 0) close(fd_);
+    if (!temp_.empty()) unlink(temp_.c_str());
+}
+
+void AtomicFile::fail(const char* what) {
+    int e = errno;
+    throw OutputError(path_ + ": " + what + ": " + std::strerror(e));
+}
+
+void AtomicFile::write_all(const char* p, size_t left) {
+    while (left > 0) {
+        ssize_t n = ::write(fd_, p, left);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) fail("write failed");
+        p += n;
+        left -= size_t(n);
+    }
+}
+
+void AtomicFile::flush() {
+    write_all(buffer_.data(), buffer_.size());
+    buffer_.clear();
+}
+
+void AtomicFile::write(const void* data, size_t size) {
+    if (buffer_.size() + size <= kBufferSize) {
+        buffer_.append(static_cast<const char*>(data), size);
+        return;
+    }
+    flush();
+    if (size < kBufferSize) {
+        buffer_.append(static_cast<const char*>(data), size);
+        return;
+    }
+    write_all(static_cast<const char*>(data), size);  // large writes skip the buffer
+}
+
+void AtomicFile::commit() {
+    flush();
+    if (fsync(fd_) != 0) fail("fsync failed");
+    if (close(fd_) != 0) {
+        fd_ = -1;
+        fail("close failed");
+    }
+    fd_ = -1;
+    if (rename(temp_.c_str(), path_.c_str()) != 0) fail("rename failed");
+    temp_.clear();
+}
+
+}  // namespace kb

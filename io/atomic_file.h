@@ -1,0 +1,42 @@
+#pragma once
+// Output files appear complete or not at all: data goes to a temporary file in the target
+// directory, which is flushed, fsynced and renamed over the final name on commit(). A file
+// destroyed before commit() removes its temporary, so a failed run leaves no partial file
+// and never clobbers a previous good output.
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace kb {
+
+class AtomicFile {
+public:
+    // Creates missing parent directories. Throws OutputError naming `path`.
+    explicit AtomicFile(std::string path);
+    ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    // Buffered; large writes go straight through. Throws OutputError (disk full, ...).
+    void write(const void* data, size_t size);
+    void write(std::string_view s) { write(s.data(), s.size()); }
+    // Flushes, fsyncs, renames into place. Throws OutputError.
+    void commit();
+
+    const std::string& path() const { return path_; }
+    const std::string& temp_path() const { return temp_; }
+
+private:
+    void flush();
+    void write_all(const char* data, size_t size);
+    [[noreturn]] void fail(const char* what);
+
+    std::string path_, temp_;
+    int fd_ = -1;
+    std::string buffer_;
+};
+
+// Creates `dir` and its parents (no-op when it exists). Throws OutputError.
+void create_directories(const std::string& dir);
+
+}  // namespace kb

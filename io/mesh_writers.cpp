@@ -1,0 +1,255 @@
+#include "io/mesh_writers.h"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "io/atomic_file.h"
+
+static_assert(std::endian::native == std::endian::little, "writers assume a little-endian host");
+
+namespace kb {
+
+std::optional<MeshFormat> mesh_format_for(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    if (ext == ".ply") return MeshFormat::ply;
+    if (ext == ".off") return MeshFormat::off;
+    if (ext == ".obj") return MeshFormat::obj;
+    return std::nullopt;
+}
+
+std::string pc2_rest_mesh_path(const std::string& pc2_path) {
+    return std::filesystem::path(pc2_path).replace_extension(".ply").string();
+}
+
+namespace {
+
+uint8_t to_byte(float c) { return uint8_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); }
+
+void append_float(std::string& s, float v) {
+    char buf[32];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact round trip
+    s.append(buf, r.ptr);
+}
+
+void append_uint(std::string& s, uint64_t v) {
+    char buf[24];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);
+    s.append(buf, r.ptr);
+}
+
+size_t max_face_size(const PoseSet& poses) {
+    size_t n = 0;
+    for (size_t f = 0; f < poses.face_count(); ++f)
+        n = std::max<size_t>(n, poses.face_offsets[f + 1] - poses.face_offsets[f]);
+    return n;
+}
+
+// Encodes one mesh in one format. The face block, identical in every frame, is built once.
+class MeshEncoder {
+public:
+    MeshEncoder(const PoseSet& poses, MeshFormat format, bool ascii)
+        : poses_(poses), format_(format), ascii_(ascii || format != MeshFormat::ply) {
+        build_face_block();
+    }
+
+    void write(AtomicFile& file, const float* positions, const float* colors) {
+        const size_t m = poses_.vertex_count();
+        text_.clear();
+        switch (format_) {
+            case MeshFormat::ply: text_ = ply_header(colors != nullptr); break;
+            case MeshFormat::off:
+                text_ = colors ? "COFF\n" : "OFF\n";
+                append_uint(text_, m);
+                text_ += ' ';
+                append_uint(text_, poses_.face_count());
+                text_ += " 0\n";
+                break;
+            case MeshFormat::obj: text_ = "# keybake frame\n"; break;
+        }
+        if (!ascii_) {
+            file.write(text_);
+            write_binary_vertices(file, positions, colors);
+        } else {
+            // Text vertices in slices so the buffer stays small for big meshes.
+            for (size_t v = 0; v < m; ++v) {
+                if (format_ == MeshFormat::obj) text_ += "v ";
+                for (int c = 0; c < 3; ++c) {
+                    if (c) text_ += ' ';
+                    append_float(text_, positions[3 * v + c]);
+                }
+                if (colors) append_color(v, colors);
+                text_ += '\n';
+                if (text_.size() > (size_t(1) << 20)) file.write(text_), text_.clear();
+            }
+            file.write(text_);
+        }
+        file.write(faces_);
+    }
+
+private:
+    void append_color(size_t v, const float* colors) {
+        for (int c = 0; c < (format_ == MeshFormat::obj ? 3 : 4); ++c) {
+            text_ += ' ';
+            if (format_ == MeshFormat::obj)
+                append_float(text_, std::clamp(colors[4 * v + c], 0.0f, 1.0f));
+            else
+                append_uint(text_, to_byte(colors[4 * v + c]));
+        }
+    }
+
+    std::string ply_header(bool colors) const {
+        std::string h = "ply\nformat ";
+        h += ascii_ ? "ascii" : "binary_little_endian";
+        h += " 1.0\ncomment written by keybake " KEYBAKE_VERSION "\nelement vertex ";
+        append_uint(h, poses_.vertex_count());
+        h += "\nproperty float x\nproperty float y\nproperty float z\n";
+        if (colors)
+            h += "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                 "property uchar alpha\n";
+        h += "element face ";
+        append_uint(h, poses_.face_count());
+        h += big_faces_ ? "\nproperty list uint uint vertex_indices\nend_header\n"
+                        : "\nproperty list uchar uint vertex_indices\nend_header\n";
+        return h;
+    }
+
+    void write_binary_vertices(AtomicFile& file, const float* positions, const float* colors) {
+        const size_t m = poses_.vertex_count();
+        if (!colors) {
+            file.write(positions, m * 12);  // float xyz as they are in memory
+            return;
+        }
+        constexpr size_t kSlice = 1 << 16;
+        std::string& buf = text_;
+        for (size_t v0 = 0; v0 < m; v0 += kSlice) {
+            size_t v1 = std::min(m, v0 + kSlice);
+            buf.resize((v1 - v0) * 16);
+            char* p = buf.data();
+            for (size_t v = v0; v < v1; ++v, p += 16) {
+                std::memcpy(p, positions + 3 * v, 12);
+                for (int c = 0; c < 4; ++c) p[12 + c] = char(to_byte(colors[4 * v + c]));
+            }
+            file.write(buf);
+        }
+    }
+
+    void build_face_block() {
+        const size_t faces = poses_.face_count();
+        big_faces_ = max_face_size(poses_) > 255;
+        for (size_t f = 0; f < faces; ++f) {
+            uint32_t a = poses_.face_offsets[f], b = poses_.face_offsets[f + 1];
+            if (!ascii_) {
+                uint32_t n = b - a;
+                if (big_faces_)
+                    faces_.append(reinterpret_cast<const char*>(&n), 4);
+                else
+                    faces_.push_back(char(uint8_t(n)));
+                faces_.append(reinterpret_cast<const char*>(&poses_.face_indices[a]),
+                              size_t(n) * 4);
+                continue;
+            }
+            if (format_ == MeshFormat::obj) {
+                faces_ += 'f';
+            } else {
+                append_uint(faces_, b - a);
+            }
+            for (uint32_t i = a; i < b; ++i) {
+                faces_ += ' ';
+                append_uint(faces_, poses_.face_indices[i] + (format_ == MeshFormat::obj ? 1 : 0));
+            }
+            faces_ += '\n';
+        }
+    }
+
+    const PoseSet& poses_;
+    MeshFormat format_;
+    bool ascii_;
+    bool big_faces_ = false;
+    std::string faces_;
+    std::string text_;
+};
+
+class FrameMeshWriter final : public FrameSink {
+public:
+    FrameMeshWriter(FramePattern pattern, MeshFormat format, bool ascii)
+        : pattern_(std::move(pattern)), format_(format), ascii_(ascii) {}
+
+    void begin(const BakeContext& context) override {
+        encoder_ = std::make_unique<MeshEncoder>(context.poses, format_, ascii_);
+    }
+
+    void write_frame(const Frame& frame) override {
+        AtomicFile file(pattern_.format(frame.index));
+        encoder_->write(file, frame.positions, frame.colors);
+        file.commit();
+        outputs_.push_back(file.path());
+    }
+
+    std::vector<std::string> outputs() const override { return outputs_; }
+
+private:
+    FramePattern pattern_;
+    MeshFormat format_;
+    bool ascii_;
+    std::unique_ptr<MeshEncoder> encoder_;
+    std::vector<std::string> outputs_;
+};
+
+class Pc2Writer final : public FrameSink {
+public:
+    explicit Pc2Writer(std::string path) : path_(std::move(path)) {}
+
+    void begin(const BakeContext& context) override {
+        const PoseSet& poses = context.poses;
+        rest_ = std::make_unique<AtomicFile>(pc2_rest_mesh_path(path_));
+        MeshEncoder(poses, MeshFormat::ply, false)
+            .write(*rest_, poses.positions[0].data(),
+                   poses.has_colors() ? poses.colors[0].data() : nullptr);
+        cache_ = std::make_unique<AtomicFile>(path_);
+        char header[32] = "POINTCACHE2";  // 12 bytes with its NUL
+        int32_t version = 1, points = int32_t(poses.vertex_count()),
+                samples = int32_t(context.range.count());
+        float start = float(context.range.first), rate = 1.0f;
+        std::memcpy(header + 12, &version, 4);
+        std::memcpy(header + 16, &points, 4);
+        std::memcpy(header + 20, &start, 4);
+        std::memcpy(header + 24, &rate, 4);
+        std::memcpy(header + 28, &samples, 4);
+        cache_->write(header, 32);
+        vertices_ = poses.vertex_count();
+    }
+
+    void write_frame(const Frame& frame) override { cache_->write(frame.positions, vertices_ * 12); }
+
+    void finish() override {
+        rest_->commit();
+        cache_->commit();
+        outputs_ = {cache_->path(), rest_->path()};
+    }
+
+    std::vector<std::string> outputs() const override { return outputs_; }
+
+private:
+    std::string path_;
+    std::unique_ptr<AtomicFile> rest_, cache_;
+    size_t vertices_ = 0;
+    std::vector<std::string> outputs_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSink> make_frame_mesh_writer(const FramePattern& pattern, MeshFormat format,
+                                                  bool ascii) {
+    return std::make_unique<FrameMeshWriter>(pattern, format, ascii);
+}
+
+std::unique_ptr<FrameSink> make_pc2_writer(const std::string& path) {
+    return std::make_unique<Pc2Writer>(path);
+}
+
+}  // namespace kb

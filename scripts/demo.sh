@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Installs, builds and bakes the shipped sample (a waving figure, 11 keyframes) into
+# out/wave/: one binary PLY per frame.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+rm -rf out/wave
+build/keybake bake samples/wave -o out/wave/frame_%04d.ply
+echo "Output: $(pwd)/out/wave/ ($(ls out/wave | wc -l) frames; open one in Blender, MeshLab or f3d)"
