@@ -42,6 +42,10 @@ target_link_libraries(keybake PRIVATE keybake_lib CLI11::CLI11 nlohmann_json::nl
 add_executable(keybake-make-sample tools/make_sample.cpp tests/support/figure.cpp)
 target_link_libraries(keybake-make-sample PRIVATE keybake_lib)
 
+# Prints the weight tables of docs/schemes.md.
+add_executable(keybake-weights-table tools/weights_table.cpp)
+target_link_libraries(keybake-weights-table PRIVATE keybake_lib)
+
 if(KEYBAKE_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

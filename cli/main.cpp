@@ -73,6 +73,21 @@ int main(int argc, char** argv) {
     info->add_flag("--json", s.json, "Print JSON to stdout");
     info->add_option("--threads", s.threads, "CPU threads (default: every core)");
 
+    if (argc < 2) {  // no arguments: the short overview, as gltfpack does
+        std::fputs(app.help().c_str(), stderr);
+        return 2;
+    }
+    std::string first = argv[1], commands;
+    bool known = first[0] == '-';
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        known = known || sub->get_name() == first;
+        commands += (commands.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+        std::fprintf(stderr, "Error: unknown command \"%s\" (commands: %s)\n", first.c_str(),
+                     commands.c_str());
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

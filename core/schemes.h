@@ -2,6 +2,7 @@
 // Interpolation schemes as weights (SPEC §2, §4): the frame at time t is
 // F(t) = sum_k w_k(t) K_k with sum_k w_k = 1. Every scheme but `bezier` has at most 4
 // non-zero weights.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,5 +27,15 @@ std::vector<std::string> scheme_names();
 // increasing, at least 2). t is clamped to [times.front(), times.back()]. Entries are in
 // increasing key order; zero weights may be left out.
 std::vector<KeyWeight> scheme_weights(Scheme scheme, const std::vector<double>& times, double t);
+
+// The times where the scheme's polynomial pieces meet, first and last keyframe time
+// included, increasing: all keyframe times (linear, catmull-rom), the even ones and the
+// last (bezier2, bezier2-through), t_0 and t_last (bezier), the p - d + 1 uniform knot
+// times (bspline). Between two neighbours every weight is one polynomial in t.
+std::vector<double> scheme_segment_times(Scheme scheme, const std::vector<double>& times);
+
+// The highest polynomial degree in t of the weights on one piece (1 for linear, 2 for the
+// quadratic Béziers, 3 for catmull-rom, min(3, p - 1) for bspline, p - 1 for bezier).
+int scheme_degree(Scheme scheme, size_t keyframes);
 
 }  // namespace kb

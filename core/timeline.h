@@ -2,6 +2,7 @@
 // Keyframe times and frame times (SPEC §3).
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace kb {
@@ -30,6 +31,8 @@ std::vector<double> parse_times(const std::string& text, const std::string& sour
 
 // Global frame range [first, last) from "A:B" (either side may be empty). B is clipped to
 // frame_count; A >= frame_count or A > B is an InputError. Empty spec = all frames.
+// Both sides are whole numbers >= 0 (digits only). "A" without a colon is the single
+// frame A (= "A:A+1"). An explicitly empty range ("10:10") is an InputError too.
 struct FrameRange {
     int64_t first = 0;
     int64_t last = 0;  // exclusive

@@ -36,7 +36,10 @@ void expect_error(const std::vector<std::string>& args, int code, const std::str
 TEST(CliErrors, BadUsageIsExit2) {
     std::string d = tetra_dir("err_usage");
     std::string o = d + "/out/f_%d.ply";
-    expect_error({}, 2, "subcommand");
+    auto none = run_keybake({});
+    EXPECT_EQ(none.code, 2);
+    EXPECT_NE(none.err.find("bake"), std::string::npos) << "no arguments: the overview";
+    expect_error({"frobnicate"}, 2, "frobnicate");
     expect_error({"bake", d}, 2, "--output");
     expect_error({"bake", d, "-o", o, "--scheme", "cubic"}, 2, "unknown scheme");
     expect_error({"bake", d, "-o", o, "--fps", "0"}, 2, "fps");
