@@ -94,8 +94,8 @@ TEST_P(BakeEveryScheme, EveryFrameEqualsTheFloat64Evaluation) {
 INSTANTIATE_TEST_SUITE_P(Schemes, BakeEveryScheme,
                          ::testing::Values("bezier2", "bezier2-through", "bezier", "linear",
                                            "catmull-rom", "bspline"),
-                         [](const auto& info) {
-                             std::string n = info.param;
+                         [](const auto& param_info) {
+                             std::string n = param_info.param;
                              for (char& c : n)
                                  if (c == '-') c = '_';
                              return n;

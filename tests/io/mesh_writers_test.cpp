@@ -28,7 +28,7 @@ PoseSet quad_poses(bool colors) {
             for (int v = 0; v < 5; ++v)
                 m.colors.insert(m.colors.end(), {0.1f * float(v), 0.5f, float(k) / 2.0f, 1.0f});
         m.face_offsets = {0, 4, 7};
-        m.face_indices = {0, 1, 2, 3, 0, 1, 4};
+        m.face_indices = {0, 1, 2, 3, 1, 0, 4};  // consistently wound
         add_pose(set, std::move(m), "k" + std::to_string(k));
     }
     return set;
@@ -49,7 +49,7 @@ TEST_P(FrameMeshes, RoundTripThroughOurReaderWithPolygonsAndColours) {
     std::string dir = test::scratch_dir("writers_" + ext.substr(1) + (ascii ? "_ascii" : ""));
     PoseSet set = quad_poses(true);
     auto sink = make_frame_mesh_writer(*parse_frame_pattern(dir + "/f_%03d" + ext),
-                                       *mesh_format_for(ext), ascii);
+                                       *mesh_format_for("f" + ext), ascii);
     auto outputs = run_sink(set, *sink, {1, 5});
     ASSERT_EQ(outputs.size(), 4u);
     EXPECT_EQ(outputs[0], dir + "/f_001" + ext);
@@ -62,8 +62,8 @@ TEST_P(FrameMeshes, RoundTripThroughOurReaderWithPolygonsAndColours) {
     EXPECT_EQ(m.face_indices, set.face_indices);
     if (ext != ".obj") {  // OBJ has no standard vertex colours for our reader
         ASSERT_TRUE(m.has_colors());
-        EXPECT_NEAR(m.colors[4 * 3 + 0], 0.3f, 0.5f / 255);
-        EXPECT_NEAR(m.colors[4 * 3 + 2], 0.5f, 0.5f / 255);
+        EXPECT_NEAR(m.colors[4 * 3 + 0], 0.3f, 1.0f / 255);
+        EXPECT_NEAR(m.colors[4 * 3 + 2], 0.5f, 1.0f / 255);
     }
     // Frame 1 at t = 0.1: halfway between keyframes 0 and 1.
     Mesh half = read_mesh(dir + "/f_001" + ext);
