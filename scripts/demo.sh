@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh
+scripts/build.sh -DKEYBAKE_TESTS=OFF
 rm -rf out/wave
 build/keybake bake samples/wave -o out/wave/frame_%04d.ply
 echo "Output: $(pwd)/out/wave/ ($(ls out/wave | wc -l) frames; open one in Blender, MeshLab or f3d)"

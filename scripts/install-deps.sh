@@ -6,7 +6,6 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libopenmesh-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev libmeshoptimizer-dev
-  nodejs npm
   libgtest-dev
 )
 
@@ -14,6 +13,10 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+
+# node + npm run the Khronos glTF-Validator in the tests; a machine may already have a
+# Node.js with its own npm (then Debian's npm package would conflict with it).
+command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
 
 if [ ${#missing[@]} -gt 0 ]; then
   sudo=""

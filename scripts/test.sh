@@ -3,5 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh
+scripts/build.sh -DKEYBAKE_TESTS=ON
 ctest --test-dir build --output-on-failure -j"$(nproc)"
