@@ -25,3 +25,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+# The Khronos glTF-Validator (npm), into build/node_modules (git-ignored): the tests run every
+# glTF they write through it (scripts/validate-gltf.sh).
+validator_version=2.0.0-dev.3.10
+prefix="${KEYBAKE_NODE_PREFIX:-$(cd "$(dirname "$0")/.." && pwd)/build}"
+if [ ! -f "$prefix/node_modules/gltf-validator/package.json" ]; then
+  echo "keybake: installing gltf-validator@$validator_version into $prefix"
+  mkdir -p "$prefix"
+  npm install --prefix "$prefix" --no-audit --no-fund --silent "gltf-validator@$validator_version"
+fi

@@ -4,4 +4,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh -DKEYBAKE_TESTS=ON
+# every glTF the tests write goes through the Khronos validator (0 errors, 0 warnings)
+export KEYBAKE_GLTF_VALIDATOR="$PWD/scripts/validate-gltf.sh"
 ctest --test-dir build --output-on-failure -j"$(nproc)"

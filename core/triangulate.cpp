@@ -1,0 +1,197 @@
+#include "core/triangulate.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "core/error.h"
+
+namespace kb {
+
+namespace {
+
+struct P2 {
+    double x, y;
+};
+
+double cross(P2 a, P2 b, P2 c) {
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+// sin(angle) below which a corner counts as straight: float input projected in double.
+constexpr double kStraight = 1e-9;
+
+// The turn at b seen from a to c, relative to the edge lengths: > 0 left (convex for a
+// counter-clockwise polygon), ~0 straight, < 0 reflex.
+double turn(P2 a, P2 b, P2 c) {
+    double e1 = std::hypot(b.x - a.x, b.y - a.y), e2 = std::hypot(c.x - b.x, c.y - b.y);
+    if (e1 == 0 || e2 == 0) return 0;
+    return cross(a, b, c) / (e1 * e2);
+}
+
+// Inside or on the boundary of the counter-clockwise triangle abc.
+bool in_triangle(P2 a, P2 b, P2 c, P2 p) {
+    return cross(a, b, p) >= 0 && cross(b, c, p) >= 0 && cross(c, a, p) >= 0;
+}
+
+bool same(P2 a, P2 b) {
+    return a.x == b.x && a.y == b.y;
+}
+
+class PolygonTriangulator {
+public:
+    PolygonTriangulator(const float* positions, std::vector<uint32_t>& out)
+        : positions_(positions), out_(out) {}
+
+    void run(const uint32_t* idx, size_t n) {
+        project(idx, n);
+        if (is_strictly_convex())
+            for (size_t i = 1; i + 1 < n; ++i) emit(idx[0], idx[i], idx[i + 1]);
+        else
+            clip_ears(idx, n);
+    }
+
+private:
+    // Projects onto the plane of the Newell normal with a basis (u, v) such that u x v is
+    // the normal: the polygon's own winding becomes counter-clockwise in 2D.
+    void project(const uint32_t* idx, size_t n) {
+        double nx = 0, ny = 0, nz = 0;
+        for (size_t i = 0; i < n; ++i) {
+            const float* a = positions_ + 3 * size_t(idx[i]);
+            const float* b = positions_ + 3 * size_t(idx[(i + 1) % n]);
+            nx += (double(a[1]) - b[1]) * (double(a[2]) + b[2]);
+            ny += (double(a[2]) - b[2]) * (double(a[0]) + b[0]);
+            nz += (double(a[0]) - b[0]) * (double(a[1]) + b[1]);
+        }
+        double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+        if (len > 0) {
+            nx /= len, ny /= len, nz /= len;
+        } else {
+            nx = 0, ny = 0, nz = 1;  // no area at all: any plane will do
+        }
+        // u: perpendicular to n, built from the axis n is least aligned with.
+        double ax = 0, ay = 0, az = 0;
+        if (std::fabs(nx) <= std::fabs(ny) && std::fabs(nx) <= std::fabs(nz))
+            ax = 1;
+        else if (std::fabs(ny) <= std::fabs(nz))
+            ay = 1;
+        else
+            az = 1;
+        double ux = ay * nz - az * ny, uy = az * nx - ax * nz, uz = ax * ny - ay * nx;
+        double ul = std::sqrt(ux * ux + uy * uy + uz * uz);
+        ux /= ul, uy /= ul, uz /= ul;
+        double vx = ny * uz - nz * uy, vy = nz * ux - nx * uz, vz = nx * uy - ny * ux;
+        // Relative to the first vertex, so far-from-origin polygons keep their precision.
+        const float* o = positions_ + 3 * size_t(idx[0]);
+        pts_.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            const float* p = positions_ + 3 * size_t(idx[i]);
+            double dx = double(p[0]) - o[0], dy = double(p[1]) - o[1], dz = double(p[2]) - o[2];
+            pts_[i] = {dx * ux + dy * uy + dz * uz, dx * vx + dy * vy + dz * vz};
+        }
+    }
+
+    // Every corner turns left by more than kStraight and the turns add up to one full turn
+    // (a pentagram turns left everywhere too, but twice around).
+    bool is_strictly_convex() const {
+        size_t n = pts_.size();
+        double total = 0;
+        for (size_t i = 0; i < n; ++i) {
+            P2 a = pts_[(i + n - 1) % n], b = pts_[i], c = pts_[(i + 1) % n];
+            if (!(turn(a, b, c) > kStraight)) return false;
+            double ex = b.x - a.x, ey = b.y - a.y, fx = c.x - b.x, fy = c.y - b.y;
+            total += std::atan2(ex * fy - ey * fx, ex * fx + ey * fy);
+        }
+        return std::fabs(total - 2 * std::numbers::pi) < 1e-6;
+    }
+
+    bool is_ear(size_t a, size_t b, size_t c) const {
+        if (!(turn(pts_[a], pts_[b], pts_[c]) > kStraight)) return false;
+        for (size_t q = next_[c]; q != a; q = next_[q]) {
+            P2 p = pts_[q];
+            if (same(p, pts_[a]) || same(p, pts_[b]) || same(p, pts_[c])) continue;
+            if (in_triangle(pts_[a], pts_[b], pts_[c], p)) return false;
+        }
+        return true;
+    }
+
+    void clip_ears(const uint32_t* idx, size_t n) {
+        next_.resize(n);
+        prev_.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            next_[i] = (i + 1) % n;
+            prev_[i] = (i + n - 1) % n;
+        }
+        size_t remaining = n, cur = 0, misses = 0;
+        while (remaining > 3) {
+            size_t a = prev_[cur], c = next_[cur];
+            if (misses < remaining && !is_ear(a, cur, c)) {
+                cur = c;
+                ++misses;
+                continue;
+            }
+            if (misses >= remaining) cur = most_convex(cur);  // no clean ear: force one
+            a = prev_[cur], c = next_[cur];
+            emit(idx[a], idx[cur], idx[c]);
+            next_[a] = c;
+            prev_[c] = a;
+            --remaining;
+            misses = 0;
+            cur = c;
+        }
+        emit(idx[prev_[cur]], idx[cur], idx[next_[cur]]);
+    }
+
+    size_t most_convex(size_t start) const {
+        size_t best = start;
+        double best_turn = -INFINITY;
+        size_t q = start;
+        do {
+            double t = turn(pts_[prev_[q]], pts_[q], pts_[next_[q]]);
+            if (t > best_turn) best = q, best_turn = t;
+            q = next_[q];
+        } while (q != start);
+        return best;
+    }
+
+    void emit(uint32_t a, uint32_t b, uint32_t c) {
+        if (a == b || b == c || a == c) return;
+        out_.insert(out_.end(), {a, b, c});
+    }
+
+    const float* positions_;
+    std::vector<uint32_t>& out_;
+    std::vector<P2> pts_;
+    std::vector<size_t> next_, prev_;
+};
+
+}  // namespace
+
+std::vector<uint32_t> triangulate(const float* positions, size_t vertex_count,
+                                  const std::vector<uint32_t>& face_offsets,
+                                  const std::vector<uint32_t>& face_indices) {
+    std::vector<uint32_t> out;
+    if (face_offsets.size() < 2) return out;
+    size_t faces = face_offsets.size() - 1;
+    if (face_indices.size() > 2 * faces) out.reserve(3 * (face_indices.size() - 2 * faces));
+    PolygonTriangulator polygon(positions, out);
+    for (size_t f = 0; f < faces; ++f) {
+        const uint32_t* idx = face_indices.data() + face_offsets[f];
+        size_t n = face_offsets[f + 1] - face_offsets[f];
+        for (size_t i = 0; i < n; ++i)
+            if (idx[i] >= vertex_count)
+                throw InputError("face " + std::to_string(f) + ": vertex index " +
+                                 std::to_string(idx[i]) + " out of range (" +
+                                 std::to_string(vertex_count) + " vertices)");
+        if (n < 3) continue;
+        if (n == 3) {
+            if (idx[0] != idx[1] && idx[1] != idx[2] && idx[0] != idx[2])
+                out.insert(out.end(), {idx[0], idx[1], idx[2]});
+            continue;
+        }
+        polygon.run(idx, n);
+    }
+    return out;
+}
+
+}  // namespace kb

@@ -1,0 +1,43 @@
+#pragma once
+// The glTF 2.0 sink (SPEC §7): keyframe 0 as the base mesh, keyframes 1 ... p-1 as morph
+// targets (deltas K_k - K_0), and the scheme's weights w_1 ... w_p-1 per frame as a
+// `weights` animation. Needs no blended positions: base + sum_k w_k (K_k - K_0) =
+// sum_k w_k K_k because the weights sum to 1.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/frame_sink.h"
+
+namespace kb {
+
+struct GltfOptions {
+    bool binary = true;  // one .glb; false: .gltf JSON plus a .bin beside it
+    // sampled: LINEAR keys at every baked frame (exact at the frames, any scheme).
+    // exact: CUBICSPLINE keys at the scheme's piece boundaries only, exact between frames
+    // too; falls back to sampled (with a note) for bezier with more than 4 keyframes.
+    enum class Curve { sampled, exact } curve = Curve::sampled;
+    // Morph target accessors with few moving vertices (delta exactly 0 elsewhere) as sparse
+    // accessors: when smaller (auto_), always (on), never (off).
+    enum class Sparse { auto_, on, off } sparse = Sparse::auto_;
+    // KHR_mesh_quantization + EXT_meshopt_compression. Not implemented yet: make_gltf_writer
+    // throws UnavailableError when set.
+    bool compress = false;
+    // The poses are Z-up (Blender): positions and normals are stored rotated to glTF's Y-up,
+    // (x, y, z) -> (x, z, -y), in the data itself (no node rotation).
+    bool z_up = false;
+};
+
+// A sink writing `path` (.glb when options.binary, else .gltf plus gltf_buffer_path(path)),
+// both through AtomicFile when finish() is called. begin() throws InputError when the poses
+// have no faces. Non-fatal problems are appended to *notes (when not null) as one line of
+// text each, without a prefix (print them as "Warning: <note>"), during begin() and
+// finish(): an exact curve that fell back to sampled keys, more than 64 morph targets,
+// colours that differ between poses (only pose 0's are written).
+std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfOptions& options,
+                                            std::vector<std::string>* notes);
+
+// The binary buffer written beside a .gltf: "out/anim.gltf" -> "out/anim.bin".
+std::string gltf_buffer_path(const std::string& gltf_path);
+
+}  // namespace kb

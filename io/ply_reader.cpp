@@ -1,0 +1,581 @@
+// keybake's own PLY reader: strict header, ascii and binary bodies, every count checked
+// against the file size before anything is allocated.
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.h"
+#include "io/mesh_reader.h"
+#include "io/text_scan.h"
+
+namespace kb {
+namespace {
+
+enum class Type : uint8_t { i8, u8, i16, u16, i32, u32, f32, f64 };
+
+size_t type_size(Type t) {
+    static const size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
+    return sizes[size_t(t)];
+}
+bool is_integer(Type t) {
+    return t != Type::f32 && t != Type::f64;
+}
+const char* type_name(Type t) {
+    static const char* names[] = {"char", "uchar", "short", "ushort",
+                                  "int",  "uint",  "float", "double"};
+    return names[size_t(t)];
+}
+int64_t type_min(Type t) {
+    static const int64_t mins[] = {INT8_MIN, 0, INT16_MIN, 0, INT32_MIN, 0, 0, 0};
+    return mins[size_t(t)];
+}
+int64_t type_max(Type t) {
+    static const int64_t maxs[] = {INT8_MAX,  UINT8_MAX,  INT16_MAX, UINT16_MAX,
+                                   INT32_MAX, UINT32_MAX, 0,         0};
+    return maxs[size_t(t)];
+}
+bool parse_type(std::string_view s, Type& t) {
+    static const struct {
+        const char* name;
+        Type type;
+    } table[] = {{"char", Type::i8},    {"int8", Type::i8},     {"uchar", Type::u8},
+                 {"uint8", Type::u8},   {"short", Type::i16},   {"int16", Type::i16},
+                 {"ushort", Type::u16}, {"uint16", Type::u16},  {"int", Type::i32},
+                 {"int32", Type::i32},  {"uint", Type::u32},    {"uint32", Type::u32},
+                 {"float", Type::f32},  {"float32", Type::f32}, {"double", Type::f64},
+                 {"float64", Type::f64}};
+    for (const auto& e : table)
+        if (s == e.name) {
+            t = e.type;
+            return true;
+        }
+    return false;
+}
+
+// What a property means to keybake; everything else is read and dropped.
+enum class Role : uint8_t { skip, x, y, z, red, green, blue, alpha, indices };
+
+struct Property {
+    std::string name;
+    bool list = false;
+    Type count_type = Type::u8;  // lists only
+    Type type = Type::f32;       // the scalar's type, or the list items' type
+    Role role = Role::skip;
+};
+
+struct Element {
+    std::string name;
+    uint64_t count = 0;
+    std::vector<Property> props;
+    size_t line = 0;  // header line of its `element` line
+};
+
+enum class Format { ascii, binary_le, binary_be };
+
+struct Header {
+    Format format = Format::ascii;
+    std::vector<Element> elements;
+    int vertex = -1;  // index into elements, or -1
+    int face = -1;
+    bool colors = false;
+    size_t body = 0;       // byte offset of the first body byte
+    size_t body_line = 1;  // line number of that byte (ascii)
+};
+
+std::string str(uint64_t v) {
+    return std::to_string(v);
+}
+
+// Splits a header line into blank-separated tokens.
+std::vector<std::string_view> split(std::string_view text) {
+    std::vector<std::string_view> tokens;
+    size_t i = 0;
+    while (i < text.size()) {
+        while (i < text.size() && scan::is_blank(text[i])) ++i;
+        size_t b = i;
+        while (i < text.size() && !scan::is_blank(text[i])) ++i;
+        if (i > b) tokens.push_back(text.substr(b, i - b));
+    }
+    return tokens;
+}
+
+bool parse_count(std::string_view s, uint64_t& v) {
+    if (s.empty() || s.size() > 19) return false;
+    v = 0;
+    for (char c : s) {
+        if (c < '0' || c > '9') return false;
+        v = v * 10 + uint64_t(c - '0');
+    }
+    return true;
+}
+
+Role vertex_role(std::string_view n) {
+    if (n == "x") return Role::x;
+    if (n == "y") return Role::y;
+    if (n == "z") return Role::z;
+    if (n == "red" || n == "diffuse_red") return Role::red;
+    if (n == "green" || n == "diffuse_green") return Role::green;
+    if (n == "blue" || n == "diffuse_blue") return Role::blue;
+    if (n == "alpha" || n == "diffuse_alpha") return Role::alpha;
+    return Role::skip;
+}
+
+// Sets the roles of the vertex and face properties and checks that what keybake needs is
+// there. `fail` throws with a header line.
+template <typename Fail>
+void assign_roles(Header& h, Fail fail) {
+    if (h.vertex >= 0) {
+        Element& e = h.elements[size_t(h.vertex)];
+        bool seen[8] = {};
+        for (Property& p : e.props) {
+            Role r = vertex_role(p.name);
+            if (r == Role::skip) continue;
+            if (p.list) {
+                if (r == Role::x || r == Role::y || r == Role::z)
+                    fail(e.line, "vertex property " + scan::quote(p.name) +
+                                     " is a list, keybake needs a scalar");
+                continue;  // a colour list is nothing we know: skip it
+            }
+            if (seen[size_t(r)]) continue;  // "red" and "diffuse_red": the first one wins
+            seen[size_t(r)] = true;
+            p.role = r;
+        }
+        for (Role r : {Role::x, Role::y, Role::z})
+            if (!seen[size_t(r)] && e.count > 0)
+                fail(e.line, std::string("the vertex element has no \"") + "xyz"[int(r) - 1] +
+                                 "\" property");
+        h.colors = seen[size_t(Role::red)] && seen[size_t(Role::green)] && seen[size_t(Role::blue)];
+        if (!h.colors)
+            for (Property& p : e.props)
+                if (p.role >= Role::red && p.role <= Role::alpha) p.role = Role::skip;
+    }
+    if (h.face >= 0) {
+        Element& e = h.elements[size_t(h.face)];
+        bool found = false;
+        for (Property& p : e.props) {
+            if (p.name != "vertex_indices" && p.name != "vertex_index") continue;
+            if (!p.list) fail(e.line, "face property " + scan::quote(p.name) + " must be a list");
+            if (!is_integer(p.type))
+                fail(e.line, "face property " + scan::quote(p.name) + " has index type " +
+                                 type_name(p.type) + ", an integer type is needed");
+            if (found) fail(e.line, "the face element has two vertex index lists");
+            found = true;
+            p.role = Role::indices;
+        }
+        if (!found && e.count > 0) fail(e.line, "the face element has no vertex_indices list");
+    }
+}
+
+// The fewest body bytes one record of `e` can take: binary, exactly the scalars, the list
+// counts and 3 indices per face; ascii, 2 bytes (a digit and a separator) per value.
+uint64_t min_record_bytes(const Element& e, Format f) {
+    uint64_t bytes = 0;
+    for (const Property& p : e.props) {
+        uint64_t items = p.role == Role::indices ? 3 : 0;
+        if (f == Format::ascii)
+            bytes += 2 * (1 + items);
+        else
+            bytes +=
+                p.list ? type_size(p.count_type) + items * type_size(p.type) : type_size(p.type);
+    }
+    return bytes;
+}
+
+Header parse_header(const char* data, size_t size, const std::string& name) {
+    auto fail = [&](size_t line, const std::string& what) {
+        throw InputError(name + ": header line " + str(line) + ": " + what);
+    };
+    if (size == 0) throw InputError(name + ": empty file (not a PLY file)");
+    Header h;
+    bool have_format = false, ended = false;
+    std::vector<std::string> warnings;  // printed once the header is known to be good
+    size_t pos = 0, line = 0;
+    while (pos < size && !ended) {
+        ++line;
+        const char* b = data + pos;
+        const void* nl = std::memchr(b, '\n', size - pos);
+        const char* e = nl ? static_cast<const char*>(nl) : data + size;
+        pos = size_t(e - data) + (nl ? 1 : 0);
+        std::string_view text(b, size_t(e - b));
+        while (!text.empty() && scan::is_blank(text.back())) text.remove_suffix(1);
+        if (line == 1) {
+            if (text != "ply")
+                throw InputError(name + ": not a PLY file (the first line is " + scan::quote(text) +
+                                 ", expected \"ply\")");
+            continue;
+        }
+        std::vector<std::string_view> t = split(text);
+        std::string_view kw = t.empty() ? std::string_view() : t[0];
+        if (kw == "comment" || kw == "obj_info") continue;
+        if (kw == "format") {
+            if (have_format) fail(line, "a second format line");
+            if (t.size() != 3)
+                fail(line, "expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
+            if (t[1] == "ascii")
+                h.format = Format::ascii;
+            else if (t[1] == "binary_little_endian")
+                h.format = Format::binary_le;
+            else if (t[1] == "binary_big_endian")
+                h.format = Format::binary_be;
+            else
+                fail(line, "unknown format " + scan::quote(t[1]));
+            if (t[2] != "1.0") fail(line, "unsupported PLY version " + scan::quote(t[2]));
+            have_format = true;
+        } else if (kw == "element") {
+            if (!have_format) fail(line, "element before the format line");
+            if (t.size() != 3) fail(line, "expected \"element NAME COUNT\"");
+            Element el;
+            el.name = std::string(t[1]);
+            el.line = line;
+            if (!parse_count(t[2], el.count))
+                fail(line, "element count " + scan::quote(t[2]) + " is not a whole number");
+            if (el.count > UINT32_MAX)
+                fail(line,
+                     "element " + scan::quote(t[1]) + " count " + str(el.count) + " is too large");
+            int index = int(h.elements.size());
+            if (el.name == "vertex" || el.name == "face") {
+                int& slot = el.name == "vertex" ? h.vertex : h.face;
+                if (slot >= 0) fail(line, "a second " + el.name + " element");
+                slot = index;
+            }
+            h.elements.push_back(std::move(el));
+        } else if (kw == "property") {
+            if (h.elements.empty()) fail(line, "property before any element");
+            Property p;
+            size_t ti = 1;
+            if (t.size() > 1 && t[1] == "list") {
+                p.list = true;
+                if (t.size() != 5) fail(line, "expected \"property list COUNT_TYPE TYPE NAME\"");
+                if (!parse_type(t[2], p.count_type))
+                    fail(line, "unknown property type " + scan::quote(t[2]));
+                if (!is_integer(p.count_type))
+                    fail(line, "list count type " + scan::quote(t[2]) + " is not an integer type");
+                ti = 3;
+            } else if (t.size() != 3) {
+                fail(line, "expected \"property TYPE NAME\"");
+            }
+            if (!parse_type(t[ti], p.type))
+                fail(line, "unknown property type " + scan::quote(t[ti]));
+            p.name = std::string(t[ti + 1]);
+            Element& el = h.elements.back();
+            for (const Property& q : el.props)
+                if (q.name == p.name)
+                    fail(line, "element " + scan::quote(el.name) + " has two properties named " +
+                                   scan::quote(p.name));
+            el.props.push_back(std::move(p));
+        } else if (kw == "end_header") {
+            if (t.size() != 1) fail(line, "unexpected text after end_header");
+            ended = true;
+        } else if (h.elements.empty() && line > 2) {
+            // Blender 2.4x wrote its "Created by ..." line without the comment keyword.
+            warnings.push_back("Warning: " + name + ": header line " + str(line) + ": " +
+                               scan::quote(text) + " is not a PLY keyword, read as a comment");
+        } else {
+            fail(line, "unknown header line " + scan::quote(text));
+        }
+    }
+    if (!ended)
+        throw InputError(name + ": the header has no end_header line (the file ends at byte " +
+                         str(size) + ")");
+    if (!have_format) fail(line, "the header has no format line");
+    h.body = pos;
+    h.body_line = line + 1;
+    assign_roles(h, fail);
+
+    // Counts against the file size, before anything is allocated.
+    // The last ascii value needs no separator: one byte of slack.
+    const uint64_t body_bytes = size - h.body;
+    uint64_t room = body_bytes + (h.format == Format::ascii ? 1 : 0);
+    for (const Element& el : h.elements) {
+        uint64_t rec = min_record_bytes(el, h.format);
+        if (rec == 0 || el.count == 0) continue;
+        if (el.count > room / rec)
+            fail(el.line, "element " + scan::quote(el.name) + " declares " + str(el.count) +
+                              " records of at least " + str(rec) + " bytes each, but the file " +
+                              "has only " + str(body_bytes) + " bytes after the header");
+        room -= el.count * rec;
+    }
+    for (const std::string& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    return h;
+}
+
+// Reads the ascii body.
+struct AsciiSource {
+    scan::Cursor c;
+    const std::string& name;
+    const Element* el = nullptr;
+    uint64_t index = 0;
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InputError(name + ": line " + str(c.line) + ": " + el->name + " " + str(index) +
+                         ": " + what);
+    }
+    size_t bytes_left() const { return size_t(c.end - c.p); }
+    static constexpr size_t min_index_bytes = 2;
+
+    void begin_record() {
+        c.skip_space();
+        if (c.at_end())
+            fail("truncated: the file ends, the header declares " + str(el->count) + " " +
+                 el->name + " records");
+    }
+    void end_record() {
+        c.skip_blanks();
+        if (!c.at_line_end())
+            fail("unexpected " + scan::quote(c.peek_token()) + " after the last property (" +
+                 str(el->props.size()) + " declared)");
+    }
+    void value_start(const Property& p) {
+        c.skip_blanks();
+        if (c.at_line_end()) fail("the line ends before property " + scan::quote(p.name));
+    }
+    int64_t read_int(Type t, const Property& p) {
+        value_start(p);
+        int64_t v;
+        std::string_view tok = c.peek_token();
+        if (!c.take_int(v))
+            fail("property " + scan::quote(p.name) + ": expected an integer, found " +
+                 scan::quote(tok));
+        if (v < type_min(t) || v > type_max(t))
+            fail("property " + scan::quote(p.name) + ": " + std::string(tok) + " does not fit " +
+                 type_name(t));
+        return v;
+    }
+    double read_real(Type t, const Property& p) {
+        if (is_integer(t)) return double(read_int(t, p));
+        value_start(p);
+        double v;
+        std::string_view tok = c.peek_token();
+        if (!c.take_double(v))
+            fail("property " + scan::quote(p.name) + ": expected a finite number, found " +
+                 scan::quote(tok));
+        if (t == Type::f32 && std::fabs(v) > FLT_MAX)
+            fail("property " + scan::quote(p.name) + ": " + std::string(tok) +
+                 " does not fit float");
+        return v;
+    }
+    void skip_value(Type t, const Property& p) {
+        if (is_integer(t)) {
+            read_int(t, p);
+            return;
+        }
+        value_start(p);
+        double v;
+        std::string_view tok = c.peek_token();
+        if (!c.take_double(v, false))
+            fail("property " + scan::quote(p.name) + ": expected a number, found " +
+                 scan::quote(tok));
+    }
+    void skip(const Property& p) {
+        if (!p.list) return skip_value(p.type, p);
+        int64_t n = read_int(p.count_type, p);
+        if (n < 0)
+            fail("property " + scan::quote(p.name) + ": negative list length " + std::to_string(n));
+        for (int64_t i = 0; i < n; ++i) skip_value(p.type, p);
+    }
+    void finish() {
+        c.skip_space();
+        if (!c.at_end())
+            throw InputError(name + ": line " + str(c.line) + ": unexpected " +
+                             scan::quote(c.peek_token()) + " after the last element");
+    }
+};
+
+// Reads a binary body in either byte order.
+struct BinarySource {
+    const char* data;
+    size_t size;
+    size_t pos;
+    bool big_endian;
+    const std::string& name;
+    const Element* el = nullptr;
+    uint64_t index = 0;
+    size_t mark = 0;  // where the value being read starts
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InputError(name + ": byte " + str(mark) + ": " + el->name + " " + str(index) + ": " +
+                         what);
+    }
+    size_t bytes_left() const { return size - pos; }
+    size_t min_index_bytes = 1;
+
+    void begin_record() {}
+    void end_record() {}
+    void need(uint64_t n) {
+        mark = pos;
+        if (size - pos < n) fail("truncated (file ends)");
+    }
+    int64_t read_int(Type t, const Property&) {
+        need(type_size(t));
+        const char* p = data + pos;
+        pos += type_size(t);
+        switch (t) {
+            case Type::i8:
+                return int8_t(*p);
+            case Type::u8:
+                return uint8_t(*p);
+            case Type::i16:
+                return scan::load<int16_t>(p, big_endian);
+            case Type::u16:
+                return scan::load<uint16_t>(p, big_endian);
+            case Type::i32:
+                return scan::load<int32_t>(p, big_endian);
+            case Type::u32:
+                return scan::load<uint32_t>(p, big_endian);
+            default:
+                return 0;  // not reached: float types are rejected in the header
+        }
+    }
+    double read_real(Type t, const Property& p) {
+        if (is_integer(t)) return double(read_int(t, p));
+        need(type_size(t));
+        const char* q = data + pos;
+        pos += type_size(t);
+        double v = t == Type::f32 ? double(scan::load<float>(q, big_endian))
+                                  : scan::load<double>(q, big_endian);
+        if (!std::isfinite(v)) fail("property " + scan::quote(p.name) + " is not a finite number");
+        return v;
+    }
+    void skip(const Property& p) {
+        if (!p.list) {
+            need(type_size(p.type));
+            pos += type_size(p.type);
+            return;
+        }
+        int64_t n = read_int(p.count_type, p);
+        if (n < 0)
+            fail("property " + scan::quote(p.name) + ": negative list length " + std::to_string(n));
+        uint64_t item = type_size(p.type);
+        mark = pos;
+        if (uint64_t(n) > (size - pos) / item)
+            fail("property " + scan::quote(p.name) + ": list of " + str(uint64_t(n)) +
+                 " items is truncated (file ends)");
+        pos += size_t(n) * item;
+    }
+    void finish() {}  // trailing bytes after the payload are ignored
+};
+
+template <typename Src>
+void read_vertices(const Header& h, Src& src, Mesh& m) {
+    const Element& e = *src.el;
+    for (uint64_t i = 0; i < e.count; ++i) {
+        src.index = i;
+        src.begin_record();
+        float* pos = m.positions.data() + 3 * i;
+        float* col = h.colors ? m.colors.data() + 4 * i : nullptr;
+        for (const Property& p : e.props) {
+            if (p.role == Role::skip) {
+                src.skip(p);
+                continue;
+            }
+            double v = src.read_real(p.type, p);
+            int k = int(p.role) - int(Role::x);
+            if (p.role <= Role::z) {
+                if (std::fabs(v) > FLT_MAX)
+                    src.fail("coordinate " + p.name + " = " + std::to_string(v) +
+                             " does not fit float");
+                pos[k] = float(v);
+            } else {
+                if (is_integer(p.type)) v /= double(type_max(p.type));
+                col[k - 3] = float(std::fmin(1.0, std::fmax(0.0, v)));
+            }
+        }
+        src.end_record();
+    }
+}
+
+template <typename Src>
+void read_faces(const Header& h, Src& src, Mesh& m) {
+    const Element& e = *src.el;
+    const uint64_t vcount = m.vertex_count();
+    for (uint64_t i = 0; i < e.count; ++i) {
+        src.index = i;
+        src.begin_record();
+        for (const Property& p : e.props) {
+            if (p.role != Role::indices) {
+                src.skip(p);
+                continue;
+            }
+            int64_t n = src.read_int(p.count_type, p);
+            if (n < 3) src.fail("has " + std::to_string(n) + " vertices, a face needs at least 3");
+            if (uint64_t(n) > vcount)
+                src.fail("has " + str(uint64_t(n)) + " vertices, more than the " + str(vcount) +
+                         " in the file");
+            if (m.face_indices.size() + uint64_t(n) > UINT32_MAX)
+                src.fail("too many face indices in total");
+            if (i == 0) {
+                // Sized from the first face; bounded by what the rest of the file can hold.
+                uint64_t guess = e.count * uint64_t(n);
+                uint64_t room = src.bytes_left() / src.min_index_bytes + uint64_t(n);
+                m.face_indices.reserve(size_t(std::min(guess, room)));
+            }
+            for (int64_t k = 0; k < n; ++k) {
+                int64_t v = src.read_int(p.type, p);
+                if (v < 0) src.fail("negative vertex index " + std::to_string(v));
+                if (uint64_t(v) >= vcount)
+                    src.fail("vertex index " + std::to_string(v) + " out of range (" + str(vcount) +
+                             " vertices)");
+                m.face_indices.push_back(uint32_t(v));
+            }
+        }
+        m.face_offsets.push_back(uint32_t(m.face_indices.size()));
+        src.end_record();
+    }
+}
+
+template <typename Src>
+void read_body(const Header& h, Src& src, Mesh& m) {
+    for (size_t ei = 0; ei < h.elements.size(); ++ei) {
+        const Element& e = h.elements[ei];
+        src.el = &e;
+        if (e.props.empty()) continue;  // records of nothing: no bytes, no values
+        if (int(ei) == h.vertex) {
+            read_vertices(h, src, m);
+        } else if (int(ei) == h.face) {
+            read_faces(h, src, m);
+        } else {
+            for (uint64_t i = 0; i < e.count; ++i) {
+                src.index = i;
+                src.begin_record();
+                for (const Property& p : e.props) src.skip(p);
+                src.end_record();
+            }
+        }
+    }
+    src.finish();
+}
+
+}  // namespace
+
+Mesh parse_ply(const char* data, size_t size, const std::string& name) {
+    Header h = parse_header(data, size, name);
+    Mesh m;
+    uint64_t vcount = h.vertex >= 0 ? h.elements[size_t(h.vertex)].count : 0;
+    uint64_t fcount = h.face >= 0 ? h.elements[size_t(h.face)].count : 0;
+    m.positions.resize(size_t(3 * vcount));
+    if (h.colors) m.colors.assign(size_t(4 * vcount), 1.0f);
+    if (fcount > 0) {
+        m.face_offsets.reserve(size_t(fcount + 1));
+        m.face_offsets.push_back(0);
+    }
+    if (h.format == Format::ascii) {
+        AsciiSource src{scan::Cursor{data + h.body, data + size, h.body_line, false}, name};
+        read_body(h, src, m);
+    } else {
+        BinarySource src{data, size, h.body, h.format == Format::binary_be, name};
+        src.min_index_bytes = 1;
+        if (h.face >= 0)
+            for (const Property& p : h.elements[size_t(h.face)].props)
+                if (p.role == Role::indices) src.min_index_bytes = type_size(p.type);
+        read_body(h, src, m);
+    }
+    return m;
+}
+
+}  // namespace kb
