@@ -10,6 +10,9 @@ endif()
 
 option(KEYBAKE_TESTS "Build the test suite" ON)
 option(KEYBAKE_WERROR "Treat warnings in keybake's own code as errors" OFF)
+option(KEYBAKE_RENDER "Build the OSMesa renderer (keybake render)" ON)
+set(KEYBAKE_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO (when nvcc is found), ON, OFF")
+set_property(CACHE KEYBAKE_CUDA PROPERTY STRINGS AUTO ON OFF)
 
 find_package(Threads REQUIRED)
 find_package(OpenMesh REQUIRED)
@@ -33,7 +36,9 @@ target_link_libraries(keybake_lib PUBLIC Threads::Threads
                       PRIVATE OpenMeshCore TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
 target_compile_definitions(keybake_lib PUBLIC KEYBAKE_VERSION="${PROJECT_VERSION}")
 
+# cli/render_command.cpp is added by render/CMakeLists.txt when the renderer is built.
 file(GLOB KB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+list(FILTER KB_CLI_SOURCES EXCLUDE REGEX "render_command\\.cpp$")
 add_executable(keybake ${KB_CLI_SOURCES})
 target_compile_options(keybake PRIVATE ${KB_WARNINGS})
 target_link_libraries(keybake PRIVATE keybake_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -49,7 +54,9 @@ target_link_libraries(keybake-weights-table PRIVATE keybake_lib)
 if(KEYBAKE_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  # tests/render and tests/cuda are added by render/ and cuda/ when those are built.
   file(GLOB_RECURSE KB_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
+  list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/(render|cuda|fuzz)/")
   add_executable(keybake_tests ${KB_TEST_SOURCES} tests/support/figure.cpp
                                tests/support/fixtures.cpp)
   target_compile_options(keybake_tests PRIVATE ${KB_WARNINGS})
@@ -62,3 +69,8 @@ if(KEYBAKE_TESTS)
   include(GoogleTest)
   gtest_discover_tests(keybake_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Optional parts, each in its own directory: they add their library to keybake (and their
+# tests to keybake_tests) and define KEYBAKE_HAS_RENDER / KEYBAKE_HAS_CUDA for cli/.
+add_subdirectory(render)
+add_subdirectory(cuda)

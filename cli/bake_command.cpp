@@ -85,7 +85,7 @@ int run_bake(const BakeSettings& s) {
     FrameRange range = parse_frame_range(s.timing.frames, timeline.frame_count());
     double read_seconds = seconds_since(start);
 
-    std::unique_ptr<Backend> backend = make_cpu_backend(poses, pool);
+    std::unique_ptr<Backend> backend = make_backend(device, poses, pool);
     Progress progress(!s.quiet && isatty(2), "baking");
     BakeHooks hooks;
     hooks.cancel = &stop_signal();

@@ -67,6 +67,11 @@ DeviceChoice choose_device(const std::string& device) {
     return {false, "--device cpu"};
 }
 
+std::unique_ptr<Backend> make_backend(const DeviceChoice& device, const PoseSet& poses,
+                                      ThreadPool& pool) {
+    return make_cpu_backend(poses, pool);
+}
+
 namespace {
 std::atomic<int> g_stop_signal{0};
 void on_stop_signal(int sig) { g_stop_signal.store(sig); }

@@ -8,10 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "core/backend.h"
 #include "core/schemes.h"
 #include "core/timeline.h"
 
 namespace kb {
+
+class ThreadPool;
 
 // A subcommand: its parser node and what runs when it was the one given. The settings it
 // fills live inside `run` (captured), so nothing outlives main().
@@ -22,6 +25,9 @@ struct Command {
 
 Command add_bake_command(CLI::App& app);
 Command add_info_command(CLI::App& app);
+#ifdef KEYBAKE_HAS_RENDER
+Command add_render_command(CLI::App& app);  // cli/render_command.cpp
+#endif
 
 // --fps --duration --times --times-file --frames (SPEC §3)
 struct TimingSettings {
@@ -42,6 +48,9 @@ struct DeviceChoice {
     std::string note;
 };
 DeviceChoice choose_device(const std::string& device);
+// The backend for that choice, blending the pose set (which must outlive it).
+std::unique_ptr<Backend> make_backend(const DeviceChoice& device, const PoseSet& poses,
+                                      ThreadPool& pool);
 
 // SIGINT/SIGTERM set this (the one piece of process-wide state); long loops poll it and
 // unwind, so unfinished outputs are discarded by their owners.

@@ -15,6 +15,9 @@ std::string version_text() {
     s += ", cuda";
 #endif
     s += "\noutputs: glb, gltf, ply, off, obj, pc2";
+#ifdef KEYBAKE_HAS_RENDER
+    s += ", png (OSMesa)";
+#endif
     return s;
 }
 
@@ -30,6 +33,9 @@ int main(int argc, char** argv) {
     app.fallthrough(false);
 
     std::vector<kb::Command> commands = {kb::add_bake_command(app), kb::add_info_command(app)};
+#ifdef KEYBAKE_HAS_RENDER
+    commands.push_back(kb::add_render_command(app));
+#endif
 
     if (argc < 2) {  // no arguments: the short overview, as gltfpack does
         std::fputs(app.help().c_str(), stderr);

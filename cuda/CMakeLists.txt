@@ -1,0 +1,1 @@
+# The CUDA backend: written with its own issue.

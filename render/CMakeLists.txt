@@ -1,0 +1,1 @@
+# The OSMesa renderer: written with its own issue.
