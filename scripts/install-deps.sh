@@ -6,7 +6,9 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libopenmesh-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev libmeshoptimizer-dev
-  libgtest-dev
+  libosmesa6-dev libopenimageio-dev
+  libgtest-dev libbenchmark-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()
