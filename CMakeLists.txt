@@ -37,7 +37,7 @@ target_link_libraries(keybake_lib PUBLIC Threads::Threads
 target_compile_definitions(keybake_lib PUBLIC KEYBAKE_VERSION="${PROJECT_VERSION}")
 
 # cli/render_command.cpp is added by render/CMakeLists.txt when the renderer is built.
-file(GLOB KB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+file(GLOB KB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp bench/*.cpp)
 list(FILTER KB_CLI_SOURCES EXCLUDE REGEX "render_command\\.cpp$")
 add_executable(keybake ${KB_CLI_SOURCES})
 target_compile_options(keybake PRIVATE ${KB_WARNINGS})

@@ -25,6 +25,7 @@ struct Command {
 
 Command add_bake_command(CLI::App& app);
 Command add_info_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);  // cli/bench_command.cpp
 #ifdef KEYBAKE_HAS_RENDER
 Command add_render_command(CLI::App& app);  // cli/render_command.cpp
 #endif

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
 #ifdef KEYBAKE_HAS_RENDER
     commands.push_back(kb::add_render_command(app));
 #endif
+    commands.push_back(kb::add_bench_command(app));
 
     if (argc < 2) {  // no arguments: the short overview, as gltfpack does
         std::fputs(app.help().c_str(), stderr);

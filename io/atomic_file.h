@@ -20,6 +20,9 @@ public:
     // Buffered; large writes go straight through. Throws OutputError (disk full, ...).
     void write(const void* data, size_t size);
     void write(std::string_view s) { write(s.data(), s.size()); }
+    // Hands everything written so far to the kernel (the slow fsync can then run on
+    // another thread while the caller writes the next file). Throws OutputError.
+    void flush();
     // Flushes, fsyncs, renames into place. Throws OutputError.
     void commit();
 
@@ -27,7 +30,6 @@ public:
     const std::string& temp_path() const { return temp_; }
 
 private:
-    void flush();
     void write_all(const char* data, size_t size);
     [[noreturn]] void fail(const char* what);
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <future>
 
 #include "io/atomic_file.h"
 
@@ -183,20 +184,39 @@ public:
         encoder_ = std::make_unique<MeshEncoder>(context.poses, format_, ascii_);
     }
 
-    void write_frame(const Frame& frame) override {
-        AtomicFile file(pattern_.format(frame.index));
-        encoder_->write(file, frame.positions, frame.colors);
-        file.commit();
-        outputs_.push_back(file.path());
+    ~FrameMeshWriter() override {
+        if (committing_.valid()) committing_.wait();  // never unlink under a running fsync
     }
+
+    // Frame f's fsync + rename runs on its own thread while frame f+1 is written, so the
+    // disk's sync latency does not stall the writes (the bytes written are the same).
+    void write_frame(const Frame& frame) override {
+        auto file = std::make_unique<AtomicFile>(pattern_.format(frame.index));
+        encoder_->write(*file, frame.positions, frame.colors);
+        file->flush();
+        wait_for_commit();
+        pending_ = std::move(file);
+        committing_ = std::async(std::launch::async, [f = pending_.get()] { f->commit(); });
+    }
+
+    void finish() override { wait_for_commit(); }
 
     std::vector<std::string> outputs() const override { return outputs_; }
 
 private:
+    void wait_for_commit() {
+        if (!committing_.valid()) return;
+        committing_.get();  // rethrows the commit's OutputError
+        outputs_.push_back(pending_->path());
+        pending_.reset();
+    }
+
     FramePattern pattern_;
     MeshFormat format_;
     bool ascii_;
     std::unique_ptr<MeshEncoder> encoder_;
+    std::unique_ptr<AtomicFile> pending_;  // written, being committed
+    std::future<void> committing_;
     std::vector<std::string> outputs_;
 };
 

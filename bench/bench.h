@@ -1,0 +1,36 @@
+#pragma once
+// keybake bench: each measurement is a pair — keybake's figure and the machine's own limit
+// for the same work (memory bandwidth, disk write speed) — measured back to back in one
+// process, so the ratio means something on a shared machine whose absolute speed moves.
+#include <string>
+#include <vector>
+
+namespace kb {
+
+class ThreadPool;
+
+struct BenchRow {
+    std::string name;      // "blend m=2M bezier2"
+    double value = 0;      // keybake's figure
+    std::string unit;      // "GB/s", "MB/s", "s", "frames/s"
+    double limit = 0;      // the machine's limit (or a peer) for the same work, 0 if none
+    std::string limit_name;  // "STREAM triad"
+    double target = 0;     // SPEC §10 ratio to reach (value / limit), 0 if none
+    std::string note;
+    double ratio() const { return limit > 0 ? value / limit : 0; }
+};
+
+struct BenchOptions {
+    bool quick = false;
+    std::string dir;  // scratch directory for the disk and glTF benchmarks (removed after)
+};
+
+// Blend GB/s (bytes the blend must read and write) against a STREAM triad of the same
+// array size and threads, for m = 20k, 200k, 2M (and 10M unless quick).
+void bench_blend(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows);
+
+// Per-frame binary PLY MB/s against a plain sequential write (fdatasync) of the same bytes
+// in the same directory; glTF bake seconds for 11 poses x 200k vertices, parse included.
+void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows);
+
+}  // namespace kb

@@ -1,0 +1,143 @@
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "bench/bench.h"
+#include "core/bake.h"
+#include "core/error.h"
+#include "core/thread_pool.h"
+#include "io/gltf_writer.h"
+#include "io/inputs.h"
+#include "io/mesh_writers.h"
+
+namespace kb {
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+double since(clock_type::time_point start) {
+    return std::chrono::duration<double>(clock_type::now() - start).count();
+}
+
+// A w x w grid of quads bent into a wave that moves with k: ~w^2 vertices.
+Mesh wave_grid(size_t w, int k) {
+    Mesh m;
+    m.positions.reserve(3 * w * w);
+    for (size_t y = 0; y < w; ++y)
+        for (size_t x = 0; x < w; ++x) {
+            double u = double(x) / double(w - 1), v = double(y) / double(w - 1);
+            m.positions.push_back(float(u));
+            m.positions.push_back(float(v));
+            m.positions.push_back(float(0.1 * std::sin(6.28 * (u + 0.1 * k)) * std::cos(3.14 * v)));
+        }
+    m.face_offsets.push_back(0);
+    for (size_t y = 0; y + 1 < w; ++y)
+        for (size_t x = 0; x + 1 < w; ++x) {
+            uint32_t a = uint32_t(y * w + x);
+            m.face_indices.insert(m.face_indices.end(), {a, a + 1, a + 1 + uint32_t(w), a + uint32_t(w)});
+            m.face_offsets.push_back(uint32_t(m.face_indices.size()));
+        }
+    return m;
+}
+
+// Writes `bytes` to one file in 1 MiB writes and fdatasyncs it: what `dd conv=fdatasync` does.
+double sequential_write_seconds(const std::string& path, size_t bytes) {
+    std::vector<char> block(size_t(1) << 20, 'k');
+    auto start = clock_type::now();
+    int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw OutputError(path + ": cannot create benchmark file");
+    for (size_t left = bytes; left > 0;) {
+        size_t n = std::min(left, block.size());
+        if (::write(fd, block.data(), n) != ssize_t(n)) {
+            ::close(fd);
+            throw OutputError(path + ": benchmark write failed");
+        }
+        left -= n;
+    }
+    fdatasync(fd);
+    ::close(fd);
+    double t = since(start);
+    std::filesystem::remove(path);
+    return t;
+}
+
+}  // namespace
+
+void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows) {
+    namespace fs = std::filesystem;
+    const size_t w = 448;  // 200,704 vertices, 200,209 quads
+    std::string dir = options.dir;
+    fs::create_directories(dir);
+
+    // Per-frame binary PLY through the real writer and bake loop.
+    {
+        PoseSet poses;
+        for (int k = 0; k < 3; ++k) add_pose(poses, wave_grid(w, k), "k" + std::to_string(k));
+        Timeline tl = make_timeline(3, 0, {}, options.quick ? 25 : 100);  // 11 / 41 frames
+        FrameRange range{0, tl.frame_count()};
+        auto backend = make_cpu_backend(poses, pool);
+        auto sink = make_frame_mesh_writer(*parse_frame_pattern(dir + "/frame_%04d.ply"),
+                                           MeshFormat::ply, false);
+        auto start = clock_type::now();
+        bake(BakeContext{poses, tl, Scheme::bezier2, range}, *backend, *sink);
+        double t_ply = since(start);
+        size_t bytes = 0;
+        for (const auto& f : sink->outputs()) bytes += fs::file_size(f);
+        double t_seq = sequential_write_seconds(dir + "/sequential.bin", bytes);
+        for (const auto& f : sink->outputs()) fs::remove(f);
+        BenchRow row;
+        row.name = "per-frame PLY, 200k vertices";
+        row.value = double(bytes) / t_ply * 1e-6;
+        row.unit = "MB/s";
+        row.limit = double(bytes) / t_seq * 1e-6;
+        row.limit_name = "sequential write";
+        row.target = 0.5;
+        char note[96];
+        std::snprintf(note, sizeof note, "%lld frames, %.1f MB each", (long long)range.count(),
+                      double(bytes) / double(range.count()) * 1e-6);
+        row.note = note;
+        rows.push_back(row);
+    }
+
+    // glTF: 11 poses x 200k vertices from binary PLY files to one .glb, parse included.
+    {
+        std::vector<std::string> paths;
+        {
+            PoseSet poses;  // written with the per-frame writer: one frame per keyframe
+            for (int k = 0; k < 11; ++k) add_pose(poses, wave_grid(w, k), "k" + std::to_string(k));
+            Timeline tl = make_timeline(11, 1.0, {}, 10);  // frame f = keyframe f
+            auto backend = make_cpu_backend(poses, pool);
+            auto sink = make_frame_mesh_writer(*parse_frame_pattern(dir + "/pose_%02d.ply"),
+                                               MeshFormat::ply, false);
+            bake(BakeContext{poses, tl, Scheme::linear, {0, 11}}, *backend, *sink);
+            paths = sink->outputs();
+        }
+        auto start = clock_type::now();
+        std::vector<std::string> warnings;
+        PoseSet poses = load_poses(paths, pool, warnings);
+        Timeline tl = make_timeline(11, 0, {}, 30);
+        auto backend = make_cpu_backend(poses, pool);
+        GltfOptions o;
+        auto sink = make_gltf_writer(dir + "/anim.glb", o, nullptr);
+        bake(BakeContext{poses, tl, Scheme::bezier2, {0, tl.frame_count()}}, *backend, *sink);
+        double t = since(start);
+        BenchRow row;
+        row.name = "glTF bake, 11 poses x 200k vertices";
+        row.value = t;
+        row.unit = "s";
+        char note[96];
+        std::snprintf(note, sizeof note, "parse + bake + write, %.1f MB .glb",
+                      double(fs::file_size(dir + "/anim.glb")) * 1e-6);
+        row.note = note;
+        rows.push_back(row);
+        for (const auto& p : paths) fs::remove(p);
+        fs::remove(dir + "/anim.glb");
+    }
+}
+
+}  // namespace kb

@@ -1,0 +1,82 @@
+// keybake bench: measures this machine and prints keybake's figures next to its limits.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "bench/bench.h"
+#include "cli/command.h"
+#include "core/thread_pool.h"
+
+namespace kb {
+
+namespace {
+
+struct BenchSettings {
+    bool quick = false;
+    bool json = false;
+    int threads = 0;
+    std::string dir;
+};
+
+int run_bench(const BenchSettings& s) {
+    ThreadPool pool(s.threads);
+    BenchOptions o;
+    o.quick = s.quick;
+    o.dir = s.dir.empty() ? (std::filesystem::temp_directory_path() /
+                             ("keybake-bench-" + std::to_string(getpid())))
+                                .string()
+                          : s.dir + "/keybake-bench-" + std::to_string(getpid());
+    std::vector<BenchRow> rows;
+    bench_blend(pool, o, rows);
+    bench_files(pool, o, rows);
+    std::filesystem::remove_all(o.dir);
+
+    if (s.json) {
+        nlohmann::json j = {{"threads", pool.thread_count()}, {"quick", s.quick}};
+        for (const BenchRow& r : rows) {
+            nlohmann::json row = {{"name", r.name}, {"value", r.value}, {"unit", r.unit}};
+            if (r.limit > 0) {
+                row["limit"] = r.limit;
+                row["limit_name"] = r.limit_name;
+                row["ratio"] = r.ratio();
+            }
+            if (r.target > 0) row["target"] = r.target;
+            if (!r.note.empty()) row["note"] = r.note;
+            j["results"].push_back(row);
+        }
+        std::printf("%s\n", j.dump().c_str());
+        return 0;
+    }
+    std::printf("%-38s %12s   %-26s %6s %7s  %s\n", "what", "keybake", "limit (same run)", "ratio",
+                "target", "note");
+    for (const BenchRow& r : rows) {
+        char value[32], limit[48] = "", ratio[16] = "", target[16] = "";
+        std::snprintf(value, sizeof value, "%.3g %s", r.value, r.unit.c_str());
+        if (r.limit > 0) {
+            std::snprintf(limit, sizeof limit, "%s %.3g %s", r.limit_name.c_str(), r.limit,
+                          r.unit.c_str());
+            std::snprintf(ratio, sizeof ratio, "%.2f", r.ratio());
+        }
+        if (r.target > 0) std::snprintf(target, sizeof target, ">= %.1f", r.target);
+        std::printf("%-38s %12s   %-26s %6s %7s  %s\n", r.name.c_str(), value, limit, ratio, target,
+                    r.note.c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
+Command add_bench_command(CLI::App& app) {
+    auto s = std::make_shared<BenchSettings>();
+    CLI::App* cmd = app.add_subcommand(
+        "bench", "Measure this machine: keybake's speed against its memory and disk limits");
+    cmd->add_flag("--quick", s->quick, "A shorter run (under 20 s)");
+    cmd->add_flag("--json", s->json, "Print the results as one JSON object");
+    cmd->add_option("--threads", s->threads, "CPU threads (default: every core)");
+    cmd->add_option("--dir", s->dir, "Directory for the disk benchmarks (default: $TMPDIR)");
+    return {cmd, [s] { return run_bench(*s); }};
+}
+
+}  // namespace kb
