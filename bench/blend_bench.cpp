@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "bench/bench.h"
@@ -10,6 +12,13 @@
 namespace kb {
 
 namespace {
+
+// Built with snprintf: GCC 12 warns falsely (-Wrestrict) on "k" + std::to_string(k).
+std::string key_name(int k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "k%d", k);
+    return name;
+}
 
 using clock_type = std::chrono::steady_clock;
 
@@ -48,7 +57,7 @@ void bench_blend(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
             mesh.positions.resize(3 * m);
             for (size_t i = 0; i < mesh.positions.size(); ++i)
                 mesh.positions[i] = float(std::sin(double(i) * 0.001 + k));
-            add_pose(poses, std::move(mesh), "k" + std::to_string(k));
+            add_pose(poses, std::move(mesh), key_name(k));
         }
         const size_t n = 3 * m;
         std::vector<float> out(n, 0.0f);
@@ -65,9 +74,10 @@ void bench_blend(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
             triad(pool, out.data(), poses.positions[0].data(), poses.positions[1].data(), n);
         });
         BenchRow row;
-        std::string label = m >= 1000000 ? std::to_string(m / 1000000) + "M"
-                                         : std::to_string(m / 1000) + "k";
-        row.name = "blend m=" + label + " bezier2 (cpu)";
+        char name[64];
+        std::snprintf(name, sizeof name, "blend m=%zu%s bezier2 (cpu)",
+                      m >= 1000000 ? m / 1000000 : m / 1000, m >= 1000000 ? "M" : "k");
+        row.name = name;
         row.value = bytes_blend / t_blend * 1e-9;
         row.unit = "GB/s";
         row.limit = bytes_triad / t_triad * 1e-9;

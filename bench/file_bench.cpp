@@ -3,7 +3,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "bench/bench.h"
@@ -17,6 +19,13 @@
 namespace kb {
 
 namespace {
+
+// Built with snprintf: GCC 12 warns falsely (-Wrestrict) on "k" + std::to_string(k).
+std::string key_name(int k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "k%d", k);
+    return name;
+}
 
 using clock_type = std::chrono::steady_clock;
 
@@ -39,7 +48,8 @@ Mesh wave_grid(size_t w, int k) {
     for (size_t y = 0; y + 1 < w; ++y)
         for (size_t x = 0; x + 1 < w; ++x) {
             uint32_t a = uint32_t(y * w + x);
-            m.face_indices.insert(m.face_indices.end(), {a, a + 1, a + 1 + uint32_t(w), a + uint32_t(w)});
+            m.face_indices.insert(m.face_indices.end(),
+                                  {a, a + 1, a + 1 + uint32_t(w), a + uint32_t(w)});
             m.face_offsets.push_back(uint32_t(m.face_indices.size()));
         }
     return m;
@@ -77,18 +87,19 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
     // Per-frame binary PLY through the real writer and bake loop.
     {
         PoseSet poses;
-        for (int k = 0; k < 3; ++k) add_pose(poses, wave_grid(w, k), "k" + std::to_string(k));
+        for (int k = 0; k < 3; ++k) add_pose(poses, wave_grid(w, k), key_name(k));
         Timeline tl = make_timeline(3, 0, {}, options.quick ? 25 : 100);  // 11 / 41 frames
         FrameRange range{0, tl.frame_count()};
         auto backend = make_cpu_backend(poses, pool);
-        auto sink = make_frame_mesh_writer(*parse_frame_pattern(dir + "/frame_%04d.ply"),
-                                           MeshFormat::ply, false);
+        auto sink = make_frame_mesh_writer(
+            *parse_frame_pattern((fs::path(dir) / "frame_%04d.ply").string()), MeshFormat::ply,
+            false);
         auto start = clock_type::now();
         bake(BakeContext{poses, tl, Scheme::bezier2, range}, *backend, *sink);
         double t_ply = since(start);
         size_t bytes = 0;
         for (const auto& f : sink->outputs()) bytes += fs::file_size(f);
-        double t_seq = sequential_write_seconds(dir + "/sequential.bin", bytes);
+        double t_seq = sequential_write_seconds((fs::path(dir) / "sequential.bin").string(), bytes);
         for (const auto& f : sink->outputs()) fs::remove(f);
         BenchRow row;
         row.name = "per-frame PLY, 200k vertices";
@@ -109,11 +120,12 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         std::vector<std::string> paths;
         {
             PoseSet poses;  // written with the per-frame writer: one frame per keyframe
-            for (int k = 0; k < 11; ++k) add_pose(poses, wave_grid(w, k), "k" + std::to_string(k));
+            for (int k = 0; k < 11; ++k) add_pose(poses, wave_grid(w, k), key_name(k));
             Timeline tl = make_timeline(11, 1.0, {}, 10);  // frame f = keyframe f
             auto backend = make_cpu_backend(poses, pool);
-            auto sink = make_frame_mesh_writer(*parse_frame_pattern(dir + "/pose_%02d.ply"),
-                                               MeshFormat::ply, false);
+            auto sink = make_frame_mesh_writer(
+                *parse_frame_pattern((fs::path(dir) / "pose_%02d.ply").string()), MeshFormat::ply,
+                false);
             bake(BakeContext{poses, tl, Scheme::linear, {0, 11}}, *backend, *sink);
             paths = sink->outputs();
         }
@@ -123,7 +135,7 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         Timeline tl = make_timeline(11, 0, {}, 30);
         auto backend = make_cpu_backend(poses, pool);
         GltfOptions o;
-        auto sink = make_gltf_writer(dir + "/anim.glb", o, nullptr);
+        auto sink = make_gltf_writer((fs::path(dir) / "anim.glb").string(), o, nullptr);
         bake(BakeContext{poses, tl, Scheme::bezier2, {0, tl.frame_count()}}, *backend, *sink);
         double t = since(start);
         BenchRow row;
@@ -132,11 +144,11 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         row.unit = "s";
         char note[96];
         std::snprintf(note, sizeof note, "parse + bake + write, %.1f MB .glb",
-                      double(fs::file_size(dir + "/anim.glb")) * 1e-6);
+                      double(fs::file_size((fs::path(dir) / "anim.glb").string())) * 1e-6);
         row.note = note;
         rows.push_back(row);
         for (const auto& p : paths) fs::remove(p);
-        fs::remove(dir + "/anim.glb");
+        fs::remove((fs::path(dir) / "anim.glb").string());
     }
 }
 
