@@ -31,6 +31,7 @@ struct BakeSettings {
     std::string up = "y";
     bool compress = false;
     int threads = 0;
+    int cuda_block = 256;
     bool ascii = false;
     bool json = false;
     bool quiet = false;
@@ -74,7 +75,8 @@ int run_bake(const BakeSettings& s) {
 
     // Everything that can be checked before reading the poses is checked first.
     Scheme scheme = scheme_for(s.scheme);
-    DeviceChoice device = choose_device(s.device);
+    DeviceChoice device = choose_device(s.device, s.cuda_block);
+    device.quiet = s.quiet;
     std::vector<std::string> notes;
     std::unique_ptr<FrameSink> sink = sink_for(s, notes);
 
@@ -155,6 +157,9 @@ Command add_bake_command(CLI::App& app) {
         ->capture_default_str()
         ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
     cmd->add_option("--threads", s->threads, "CPU threads (default: every core)");
+    cmd->add_option("--cuda-block", s->cuda_block,
+                    "CUDA threads per block: a multiple of 32, 32 to 1024")
+        ->capture_default_str();
     cmd->add_flag("--json", s->json, "Print a one-object JSON summary to stdout");
     cmd->add_flag("-q,--quiet", s->quiet, "No messages except errors");
     add_timing_options(*cmd, s->timing);

@@ -4,6 +4,9 @@
 #include <cstdio>
 
 #include "core/error.h"
+#ifdef KEYBAKE_HAS_CUDA
+#include "cuda/cuda_backend.h"
+#endif
 
 namespace kb {
 
@@ -58,17 +61,60 @@ Scheme scheme_for(const std::string& name) {
     throw InputError("--scheme " + name + ": unknown scheme (one of:" + names + ")");
 }
 
-DeviceChoice choose_device(const std::string& device) {
+DeviceChoice choose_device(const std::string& device, int cuda_block) {
+    DeviceChoice choice;
+    choice.cuda_block = cuda_block;
+    if (cuda_block < 32 || cuda_block > 1024 || cuda_block % 32 != 0)
+        throw InputError("--cuda-block " + std::to_string(cuda_block) +
+                         ": threads per block must be a multiple of 32 from 32 to 1024");
+    if (device == "cpu") {
+        choice.note = "--device cpu";
+        return choice;
+    }
+#ifdef KEYBAKE_HAS_CUDA
+    // cuda: the whole check (a context, the kernel image) before any input is read. auto:
+    // only the count here, which needs no context; make_backend falls back if the rest fails.
+    choice.required = device == "cuda";
+    CudaDeviceStatus status;
+    if (choice.required)
+        status = probe_cuda_device();
+    else
+        status.usable = cuda_device_count(&status.reason) > 0;
+    if (status.usable) {
+        choice.cuda = true;
+        choice.note = choice.required ? "--device cuda" : "a CUDA device answered";
+        return choice;
+    }
+    if (choice.required)
+        throw UnavailableError("--device cuda: no usable CUDA device: " + status.reason);
+    choice.note = "no usable CUDA device, using the CPU: " + status.reason;
+    return choice;
+#else
     if (device == "cuda")
         throw UnavailableError(
             "--device cuda: this keybake was built without the CUDA backend (nvcc was not found "
             "at build time)");
-    if (device == "auto") return {false, "built without CUDA: using the CPU"};
-    return {false, "--device cpu"};
+    choice.note = "built without CUDA: using the CPU";
+    return choice;
+#endif
 }
 
-std::unique_ptr<Backend> make_backend(const DeviceChoice& device, const PoseSet& poses,
+std::unique_ptr<Backend> make_backend(DeviceChoice& device, const PoseSet& poses,
                                       ThreadPool& pool) {
+#ifdef KEYBAKE_HAS_CUDA
+    if (device.cuda) {
+        CudaOptions options;
+        options.block = device.cuda_block;
+        try {
+            return std::make_unique<CudaBackend>(poses, options);
+        } catch (const UnavailableError& e) {  // no usable device, or CudaMemoryError
+            if (device.required) throw UnavailableError(std::string("--device cuda: ") + e.what());
+            device.cuda = false;
+            device.note = std::string(e.what()) + ": using the CPU";
+            print_warning(device.quiet, device.note);
+        }
+    }
+#endif
     return make_cpu_backend(poses, pool);
 }
 

@@ -47,11 +47,18 @@ Scheme scheme_for(const std::string& name);
 struct DeviceChoice {
     bool cuda = false;
     std::string note;
+    bool required = false;  // --device cuda: never fall back to the CPU
+    int cuda_block = 256;   // --cuda-block: threads per block
+    bool quiet = false;     // no warning when make_backend falls back to the CPU
 };
-DeviceChoice choose_device(const std::string& device);
-// The backend for that choice, blending the pose set (which must outlive it).
-std::unique_ptr<Backend> make_backend(const DeviceChoice& device, const PoseSet& poses,
-                                      ThreadPool& pool);
+// auto: CUDA when built in and device 0 answers, else the CPU, with the reason in `note`.
+// Throws InputError for a bad cuda_block, UnavailableError (exit 3) for cuda when the build
+// has no CUDA or no device is usable, saying what is missing.
+DeviceChoice choose_device(const std::string& device, int cuda_block = 256);
+// The backend for that choice, blending the pose set (which must outlive it). When the
+// poses do not fit in device memory: with auto, the CPU backend (device.cuda and .note
+// updated, a warning printed unless device.quiet); with cuda, UnavailableError.
+std::unique_ptr<Backend> make_backend(DeviceChoice& device, const PoseSet& poses, ThreadPool& pool);
 
 // SIGINT/SIGTERM set this (the one piece of process-wide state); long loops poll it and
 // unwind, so unfinished outputs are discarded by their owners.

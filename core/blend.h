@@ -19,7 +19,7 @@ constexpr int kMaxFixedKeys = 4;
 template <int N>
 KB_HOST_DEVICE inline float blend_fixed(const float* const* keys, const float* weights, size_t i) {
     float s = weights[0] * keys[0][i];
-#if defined(__CUDACC__)
+#if defined(__CUDA_ARCH__)  // the device pass only: the host compiler does not know it
 #pragma unroll
 #endif
     for (int k = 1; k < N; ++k) s += weights[k] * keys[k][i];

@@ -1,1 +1,73 @@
-# The CUDA backend: written with its own issue.
+# The CUDA backend (SPEC §9): built when nvcc is found (KEYBAKE_CUDA=AUTO, the default) or
+# required (ON: the configure fails without nvcc); never with OFF. Adds keybake_cuda to
+# keybake with KEYBAKE_HAS_CUDA defined, the GPU tests to keybake_tests and the
+# keybake-cuda-bench tool that scripts/gpu-check.sh runs.
+
+# Tests that need no GPU and no CUDA build: the shared kernel body on the CPU and the
+# --device / --cuda-block command line (which also holds when CUDA is not built).
+if(TARGET keybake_tests)
+  target_sources(keybake_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cuda/blend_body_test.cpp
+                                       ${PROJECT_SOURCE_DIR}/tests/cuda/device_cli_test.cpp)
+endif()
+
+if(KEYBAKE_CUDA STREQUAL "OFF")
+  message(STATUS "keybake: CUDA backend off (KEYBAKE_CUDA=OFF)")
+  return()
+endif()
+if(NOT KEYBAKE_CUDA MATCHES "^(AUTO|ON)$")
+  message(FATAL_ERROR "KEYBAKE_CUDA=${KEYBAKE_CUDA}: use AUTO, ON or OFF")
+endif()
+
+include(CheckLanguage)
+check_language(CUDA)
+if(NOT CMAKE_CUDA_COMPILER)
+  if(KEYBAKE_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "KEYBAKE_CUDA=ON but no CUDA compiler (nvcc) was found: put nvcc on "
+                        "the PATH or set CMAKE_CUDA_COMPILER, or use -DKEYBAKE_CUDA=AUTO|OFF")
+  endif()
+  message(STATUS "keybake: CUDA backend not built (nvcc not found; KEYBAKE_CUDA=AUTO)")
+  return()
+endif()
+
+# Real code for the GPUs people have (Turing, Ampere, Ada, Hopper) and compute_90 PTX that
+# the driver compiles for anything newer (Blackwell). CUDA 13 still supports sm_75.
+set(KEYBAKE_CUDA_ARCHITECTURES "75-real;80-real;86-real;89-real;90-real;90-virtual"
+    CACHE STRING "CUDA_ARCHITECTURES of the keybake kernels")
+
+enable_language(CUDA)
+find_package(CUDAToolkit REQUIRED)
+message(STATUS "keybake: CUDA backend on (nvcc ${CMAKE_CUDA_COMPILER_VERSION}, "
+               "architectures ${KEYBAKE_CUDA_ARCHITECTURES})")
+
+add_library(keybake_cuda STATIC blend_kernel.cu normals_kernel.cu cuda_device.cpp
+                                cuda_backend.cpp)
+target_link_libraries(keybake_cuda PUBLIC keybake_lib CUDA::cudart_static)
+set_target_properties(keybake_cuda PROPERTIES
+  CUDA_ARCHITECTURES "${KEYBAKE_CUDA_ARCHITECTURES}"
+  CUDA_STANDARD 17
+  CUDA_STANDARD_REQUIRED ON
+  POSITION_INDEPENDENT_CODE ON)
+# --fmad=false: no fused multiply-add contraction, so the GPU rounds every product and sum
+# exactly as the CPU build does (x86-64 without FMA) and frames agree bit for bit.
+string(REPLACE ";" "," KB_CUDA_HOST_WARNINGS "${KB_WARNINGS}")
+target_compile_options(keybake_cuda PRIVATE
+  $<$<COMPILE_LANGUAGE:CXX>:${KB_WARNINGS}>
+  $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false -Xcompiler=${KB_CUDA_HOST_WARNINGS}>)
+if(KEYBAKE_WERROR)
+  target_compile_options(keybake_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--Werror=all-warnings>)
+endif()
+
+target_link_libraries(keybake PRIVATE keybake_cuda)
+target_compile_definitions(keybake PRIVATE KEYBAKE_HAS_CUDA)
+
+# Times the blend kernel against a device-to-device copy, and counts the transfers.
+add_executable(keybake-cuda-bench cuda_bench.cpp)
+target_compile_options(keybake-cuda-bench PRIVATE ${KB_WARNINGS})
+target_link_libraries(keybake-cuda-bench PRIVATE keybake_cuda)
+
+if(TARGET keybake_tests)
+  target_sources(keybake_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cuda/cuda_backend_test.cpp
+                                       ${PROJECT_SOURCE_DIR}/tests/cuda/cuda_normals_test.cpp)
+  target_link_libraries(keybake_tests PRIVATE keybake_cuda)
+  target_compile_definitions(keybake_tests PRIVATE KEYBAKE_HAS_CUDA)
+endif()

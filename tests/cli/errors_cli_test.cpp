@@ -1,6 +1,7 @@
 // Exit codes and messages (SPEC §6): 2 bad usage or input, 3 unavailable, 1 other failure.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -77,6 +78,8 @@ TEST(CliErrors, BadInputNamesTheFile) {
 }
 
 TEST(CliErrors, CudaOnAMachineWithoutItIsExit3AndAutoFallsBack) {
+    // Hide any GPU so the test means the same on a machine that has one.
+    setenv("CUDA_VISIBLE_DEVICES", "", 1);
     std::string d = tetra_dir("err_cuda");
     expect_error({"bake", d, "-o", d + "/o/f_%d.ply", "--device", "cuda"}, 3, "CUDA");
     auto r = run_keybake({"bake", d, "-o", d + "/o/f_%d.ply", "--device", "auto", "--json", "-q"});
@@ -84,6 +87,7 @@ TEST(CliErrors, CudaOnAMachineWithoutItIsExit3AndAutoFallsBack) {
     auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["device"], "cpu");
     EXPECT_FALSE(j["device_note"].get<std::string>().empty());
+    unsetenv("CUDA_VISIBLE_DEVICES");
 }
 
 TEST(CliErrors, UnwritableOutputIsExit1AndLeavesNoPartialFile) {

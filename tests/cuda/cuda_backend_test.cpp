@@ -1,0 +1,228 @@
+// The CUDA backend against the CPU backend (SPEC §9: within 1e-6 relative), its launch
+// and copy-back pipeline at awkward sizes, keyframe residency, and the device probe.
+// Tests that need a GPU skip where none is usable (KEYBAKE_REQUIRE_GPU=1: they fail).
+#include "cuda/cuda_backend.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+#include "core/thread_pool.h"
+#include "core/timeline.h"
+#include "tests/support/figure.h"
+
+namespace kb {
+namespace {
+
+bool require_gpu() {
+    const char* v = std::getenv("KEYBAKE_REQUIRE_GPU");
+    return v && *v && std::string(v) != "0";
+}
+
+#define KB_NEED_GPU()                                                            \
+    do {                                                                         \
+        CudaDeviceStatus gpu_ = probe_cuda_device();                             \
+        if (!gpu_.usable) {                                                      \
+            if (require_gpu()) FAIL() << "KEYBAKE_REQUIRE_GPU: " << gpu_.reason; \
+            GTEST_SKIP() << "no usable CUDA device: " << gpu_.reason;            \
+        }                                                                        \
+    } while (0)
+
+PoseSet figure_poses(int keyframes, size_t vertices) {
+    test::FigureOptions o;
+    o.keyframes = keyframes;
+    o.target_vertices = vertices;
+    PoseSet set;
+    int k = 0;
+    for (Mesh& m : test::make_figure_poses(o))
+        add_pose(set, std::move(m), "k" + std::to_string(k++));
+    return set;
+}
+
+PoseSet random_poses(size_t keys, size_t vertices, bool colors, unsigned seed = 11) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> d(-2.0f, 2.0f);
+    PoseSet set;
+    for (size_t k = 0; k < keys; ++k) {
+        Mesh m;
+        m.positions.resize(3 * vertices);
+        for (float& x : m.positions) x = d(rng);
+        if (colors) {
+            m.colors.resize(4 * vertices);
+            for (float& c : m.colors) c = 0.5f + 0.25f * d(rng);
+        }
+        m.face_offsets = {0, 3};
+        m.face_indices = {0, 1, 2};
+        add_pose(set, std::move(m), "r" + std::to_string(k));
+    }
+    return set;
+}
+
+// |a - b| <= 1e-6 * max(|b|, 1e-3 * the largest |value|): relative, with values near zero
+// measured against the data's scale.
+void expect_agree(const std::vector<float>& gpu, const std::vector<float>& cpu,
+                  const std::string& what) {
+    ASSERT_EQ(gpu.size(), cpu.size());
+    float scale = 0;
+    for (float x : cpu) scale = std::max(scale, std::fabs(x));
+    size_t identical = 0;
+    for (size_t i = 0; i < cpu.size(); ++i) {
+        identical += gpu[i] == cpu[i];
+        ASSERT_NEAR(gpu[i], cpu[i], 1e-6f * std::max(std::fabs(cpu[i]), 1e-3f * scale))
+            << what << " float " << i;
+    }
+    // Built with --fmad=false, the GPU rounds as the CPU does: expected bit for bit.
+    EXPECT_EQ(identical, cpu.size()) << what << ": within tolerance, but not bit-identical";
+}
+
+// Blends every frame of `scheme` on both backends and compares them.
+void compare_scheme(const PoseSet& poses, Scheme scheme, CudaBackend& gpu, Backend& cpu,
+                    int frame_step = 1) {
+    Timeline timeline = make_timeline(poses.keyframe_count(), 0, {}, 30);
+    const size_t m = poses.vertex_count();
+    std::vector<float> gp(3 * m), cp(3 * m), gc(4 * m), cc(4 * m);
+    for (int64_t f = 0; f < timeline.frame_count(); f += frame_step) {
+        auto w = scheme_weights(scheme, timeline.key_times, timeline.frame_time(f));
+        std::fill(gp.begin(), gp.end(), -7.0f);
+        gpu.blend(w, gp.data(), gc.data());
+        cpu.blend(w, cp.data(), cc.data());
+        std::string what = std::string(scheme_name(scheme)) + " frame " + std::to_string(f);
+        expect_agree(gp, cp, what + " positions");
+        if (poses.blends_colors()) expect_agree(gc, cc, what + " colours");
+        if (testing::Test::HasFailure()) return;
+    }
+}
+
+TEST(CudaDevice, CountingNeverThrowsAndExplainsAZero) {
+    std::string reason;
+    int n = cuda_device_count(&reason);
+    EXPECT_GE(n, 0);
+    if (n == 0) {
+        EXPECT_FALSE(reason.empty());
+    }
+    CudaDeviceStatus s = probe_cuda_device();
+    if (s.usable) {
+        EXPECT_EQ(s.name.rfind("cuda:0 ", 0), 0u) << s.name;
+    } else {
+        EXPECT_FALSE(s.reason.empty());
+        // No device: the backend says so with UnavailableError (exit 3), not a crash.
+        PoseSet poses = random_poses(3, 10, false);
+        EXPECT_THROW(CudaBackend backend(poses), UnavailableError);
+    }
+}
+
+TEST(CudaDevice, BlockSizeRules) {
+    for (int ok : {32, 64, 256, 992, 1024}) EXPECT_EQ(cuda_block_problem(ok), "") << ok;
+    for (int bad : {0, -32, 16, 33, 100, 1056, 2048}) EXPECT_NE(cuda_block_problem(bad), "") << bad;
+}
+
+TEST(CudaBackendGpu, AgreesWithTheCpuForEveryScheme) {
+    KB_NEED_GPU();
+    PoseSet poses = figure_poses(11, 20000);  // with colours: both arrays are blended
+    ThreadPool pool(4);
+    auto cpu = make_cpu_backend(poses, pool);
+    CudaBackend gpu(poses);
+    for (Scheme s : {Scheme::bezier2, Scheme::bezier2_through, Scheme::bezier, Scheme::linear,
+                     Scheme::catmull_rom, Scheme::bspline}) {
+        compare_scheme(poses, s, gpu, *cpu);
+        if (HasFailure()) return;
+    }
+}
+
+TEST(CudaBackendGpu, AgreesForEveryKeyCountIncludingTheGlobalBezier) {
+    KB_NEED_GPU();
+    ThreadPool pool(4);
+    for (size_t p : {2, 3, 4, 5, 12, 70}) {  // 1..4 weights, then blend_any (p up to 70)
+        PoseSet poses = random_poses(p, 3001, true, unsigned(p));
+        auto cpu = make_cpu_backend(poses, pool);
+        CudaBackend gpu(poses);
+        for (Scheme s : {Scheme::bezier, Scheme::catmull_rom, Scheme::bezier2})
+            compare_scheme(poses, s, gpu, *cpu, 3);
+        if (HasFailure()) return;
+    }
+}
+
+// Sizes that are not multiples of the block or the chunk, small chunks (many of them, on
+// both streams) and every block size class.
+TEST(CudaBackendGpu, EveryBlockAndChunkSizeGivesTheSameFrame) {
+    KB_NEED_GPU();
+    PoseSet poses = random_poses(4, 100003, true);
+    ThreadPool pool(4);
+    auto cpu = make_cpu_backend(poses, pool);
+    std::vector<KeyWeight> w = {{0, 0.125}, {1, 0.5}, {2, -0.25}, {3, 0.625}};
+    std::vector<float> cp(3 * 100003), cc(4 * 100003);
+    cpu->blend(w, cp.data(), cc.data());
+    for (int block : {32, 96, 256, 1024})
+        for (size_t chunk : {size_t(3), size_t(4099), size_t(50000), size_t(1) << 19}) {
+            if (chunk == 3 && block != 32) continue;  // 33k chunks: once is enough
+            CudaOptions o;
+            o.block = block;
+            o.chunk_vertices = chunk;
+            CudaBackend gpu(poses, o);
+            std::vector<float> gp(cp.size(), -7.0f), gc(cc.size(), -7.0f);
+            gpu.blend(w, gp.data(), gc.data());
+            std::string what = "block " + std::to_string(block) + " chunk " + std::to_string(chunk);
+            expect_agree(gp, cp, what);
+            expect_agree(gc, cc, what + " colours");
+        }
+}
+
+TEST(CudaBackendGpu, LargeMeshOverSeveralChunks) {
+    KB_NEED_GPU();
+    PoseSet poses = random_poses(3, 1300000, false);
+    ThreadPool pool;
+    auto cpu = make_cpu_backend(poses, pool);
+    CudaBackend gpu(poses);
+    compare_scheme(poses, Scheme::bezier2, gpu, *cpu, 5);
+}
+
+// SPEC §9: keyframes go down once; per frame only the weights do.
+TEST(CudaBackendGpu, KeyframesAreUploadedOnce) {
+    KB_NEED_GPU();
+    const size_t p = 11, m = 50000;
+    PoseSet poses = random_poses(p, m, true);
+    CudaBackend gpu(poses);
+    CudaTransfers before = gpu.transfers();
+    EXPECT_EQ(before.keyframe_bytes, p * m * (3 + 4) * sizeof(float));
+    EXPECT_EQ(before.keyframe_copies, 2 * p);
+    Timeline timeline = make_timeline(p, 0, {}, 30);
+    std::vector<float> pos(3 * m), col(4 * m);
+    for (Scheme s : {Scheme::bezier2, Scheme::bezier})
+        for (int64_t f = 0; f < timeline.frame_count(); ++f)
+            gpu.blend(scheme_weights(s, timeline.key_times, timeline.frame_time(f)), pos.data(),
+                      col.data());
+    CudaTransfers after = gpu.transfers();
+    EXPECT_EQ(after.keyframe_bytes, before.keyframe_bytes);
+    EXPECT_EQ(after.keyframe_copies, before.keyframe_copies);
+    EXPECT_EQ(after.frames, uint64_t(2 * timeline.frame_count()));
+    // At most 11 keys x (2 pointers + 1 weight), or two parameter blocks, per frame.
+    EXPECT_LE(after.frame_bytes_down, after.frames * 256);
+    EXPECT_EQ(after.frame_bytes_up, after.frames * m * (3 + 4) * sizeof(float));
+}
+
+TEST(CudaBackendGpu, PosesThatDoNotFitThrowCudaMemoryError) {
+    KB_NEED_GPU();
+    PoseSet poses = random_poses(3, 100000, false);
+    CudaOptions o;
+    o.memory_limit = 1 << 20;  // 1 MiB < 3 x 1.2 MB
+    try {
+        CudaBackend gpu(poses, o);
+        FAIL() << "expected CudaMemoryError";
+    } catch (const CudaMemoryError& e) {
+        EXPECT_NE(std::string(e.what()).find("do not fit"), std::string::npos) << e.what();
+    }
+}
+
+TEST(CudaBackendGpu, BadBlockIsAnInputError) {
+    KB_NEED_GPU();
+    PoseSet poses = random_poses(2, 10, false);
+    CudaOptions o;
+    o.block = 100;
+    EXPECT_THROW(CudaBackend(poses, o), InputError);
+}
+
+}  // namespace
+}  // namespace kb
