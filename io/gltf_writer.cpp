@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -15,6 +15,8 @@
 #include "core/scheme_curves.h"
 #include "core/triangulate.h"
 #include "io/atomic_file.h"
+#include "io/gltf_compress.h"
+#include "io/gltf_json.h"
 
 static_assert(std::endian::native == std::endian::little, "glTF buffers are little-endian");
 
@@ -31,131 +33,8 @@ constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 constexpr size_t kBlock = 16384;         // vertices per write
 constexpr size_t kManyTargets = 64;      // engines commonly stop around here
 constexpr size_t kMaxGlb = 0xFFFFFFFFu;  // GLB lengths are uint32
-
-// Compact JSON, written in order; commas are tracked per open container.
-class Json {
-public:
-    Json& begin_object() { return open('{'); }
-    Json& end_object() { return close('}'); }
-    Json& begin_array() { return open('['); }
-    Json& end_array() { return close(']'); }
-    Json& key(std::string_view k) {
-        separate();
-        string(k);
-        s_ += ':';
-        after_key_ = true;
-        return *this;
-    }
-    Json& value(std::string_view v) {
-        separate();
-        string(v);
-        return *this;
-    }
-    Json& value(const char* v) { return value(std::string_view(v)); }
-    Json& value(bool v) {
-        separate();
-        s_ += v ? "true" : "false";
-        return *this;
-    }
-    Json& value(uint64_t v) {
-        separate();
-        char buf[24];
-        s_.append(buf, size_t(std::to_chars(buf, buf + sizeof buf, v).ptr - buf));
-        return *this;
-    }
-    Json& value(int v) { return v >= 0 ? value(uint64_t(v)) : number(v); }
-    Json& number(double v) {  // shortest text that reads back as the same double
-        separate();
-        char buf[32];
-        s_.append(buf, size_t(std::to_chars(buf, buf + sizeof buf, v).ptr - buf));
-        return *this;
-    }
-    template <typename T>
-    Json& field(std::string_view k, T v) {
-        key(k);
-        return value(v);
-    }
-    std::string take() { return std::move(s_); }
-
-private:
-    Json& open(char c) {
-        separate();
-        s_ += c;
-        first_.push_back(true);
-        return *this;
-    }
-    Json& close(char c) {
-        s_ += c;
-        first_.pop_back();
-        return *this;
-    }
-    void separate() {
-        if (after_key_) {
-            after_key_ = false;
-            return;
-        }
-        if (!first_.empty()) {
-            if (!first_.back()) s_ += ',';
-            first_.back() = false;
-        }
-    }
-    void string(std::string_view v) {
-        s_ += '"';
-        for (unsigned char c : v) {
-            if (c == '"' || c == '\\') {
-                s_ += '\\';
-                s_ += char(c);
-            } else if (c < 0x20) {
-                static const char hex[] = "0123456789abcdef";
-                s_ += "\\u00";
-                s_ += hex[c >> 4];
-                s_ += hex[c & 15];
-            } else {
-                s_ += char(c);
-            }
-        }
-        s_ += '"';
-    }
-
-    std::string s_;
-    std::vector<bool> first_;
-    bool after_key_ = false;
-};
-
-// Keeps well-formed UTF-8 sequences, replaces other bytes with '?' (JSON must be UTF-8).
-std::string valid_utf8(const std::string& s) {
-    std::string out;
-    for (size_t i = 0; i < s.size();) {
-        unsigned char c = (unsigned char)s[i];
-        size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
-        bool ok = n > 0 && i + n <= s.size();
-        for (size_t k = 1; ok && k < n; ++k) ok = ((unsigned char)s[i + k] >> 6) == 2;
-        if (ok) {
-            out.append(s, i, n);
-            i += n;
-        } else {
-            out += '?';
-            ++i;
-        }
-    }
-    return out;
-}
-
-// A relative URI for a file name: unreserved characters as they are, the rest %XX.
-std::string uri_escape(const std::string& name) {
-    static const char hex[] = "0123456789ABCDEF";
-    std::string out;
-    for (unsigned char c : name) {
-        if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~') {
-            out += char(c);
-        } else {
-            out += '%';
-            out += hex[c >> 4];
-            out += hex[c & 15];
-        }
-    }
-    return out;
-}
+constexpr const char* kMeshopt = "EXT_meshopt_compression";
+constexpr const char* kQuantization = "KHR_mesh_quantization";
 
 size_t align4(size_t n) {
     return (n + 3) & ~size_t(3);
@@ -172,9 +51,15 @@ struct ViewOut {
 };
 
 struct View {
-    size_t offset = 0, length = 0;
+    size_t offset = 0, length = 0;  // in its buffer
+    int buffer = 0;                 // 1: the meshopt fallback buffer, which has no data
     int target = 0, stride = 0;
-    std::function<void(ViewOut&)> write;  // writes exactly `length` bytes
+    std::function<void(ViewOut&)> write;  // writes the view's bytes of buffer 0
+    // Set: the view's data is this encoding, at meshopt_offset in buffer 0.
+    std::shared_ptr<const MeshoptView> meshopt;
+    size_t meshopt_offset = 0;
+    size_t stored_offset() const { return meshopt ? meshopt_offset : offset; }
+    size_t stored_length() const { return meshopt ? meshopt->data.size() : length; }
 };
 
 struct SparsePart {
@@ -269,6 +154,10 @@ public:
                      std::to_string(scheme_degree(context.scheme, poses.keyframe_count())) +
                      ", more than glTF's cubic splines can hold; wrote sampled LINEAR keys");
         }
+        if (options_.compress && options_.sparse == GltfOptions::Sparse::on)
+            note(path_ +
+                 ": --sparse on does not apply with --compress; the targets are dense "
+                 "(meshopt packs their zero deltas to almost nothing)");
         if (targets > kManyTargets)
             note(path_ + ": " + std::to_string(targets) +
                  " morph targets; many engines and viewers load at most " +
@@ -365,6 +254,23 @@ private:
         v.stride = stride;
         v.write = std::move(write);
         buffer_length_ = align4(buffer_length_ + length);
+        views_.push_back(std::move(v));
+        return int(views_.size() - 1);
+    }
+    // A view of the fallback buffer whose data is `encoded`, stored in buffer 0.
+    int add_meshopt_view(MeshoptView encoded, int target, int stride) {
+        View v;
+        v.buffer = 1;
+        v.offset = fallback_length_;
+        v.length = encoded.count * encoded.stride;
+        v.target = target;
+        v.stride = stride;
+        fallback_length_ = align4(fallback_length_ + v.length);
+        auto shared = std::make_shared<const MeshoptView>(std::move(encoded));
+        v.meshopt_offset = buffer_length_;
+        buffer_length_ = align4(buffer_length_ + shared->data.size());
+        v.write = [shared](ViewOut& out) { out.write(shared->data.data(), shared->data.size()); };
+        v.meshopt = std::move(shared);
         views_.push_back(std::move(v));
         return int(views_.size() - 1);
     }
@@ -482,12 +388,21 @@ private:
         return add_accessor(std::move(a));
     }
 
-    int add_floats(std::vector<float> data, bool bounds) {
+    // Scalars; `row` of them make one element for the meshopt codec when compressing (it
+    // predicts each byte from the same byte of the previous element).
+    int add_floats(std::vector<float> data, bool bounds, size_t row = 1) {
         Accessor a;
         a.count = data.size();
         if (bounds && !data.empty()) {
             a.min = {*std::min_element(data.begin(), data.end())};
             a.max = {*std::max_element(data.begin(), data.end())};
+        }
+        if (options_.compress) {
+            const size_t stride = 4 * row <= 256 && data.size() % row == 0 ? 4 * row : 4;
+            a.view = add_meshopt_view(meshopt_encode(data.data(), 4 * data.size() / stride, stride,
+                                                     MeshoptMode::attributes),
+                                      0, 0);
+            return add_accessor(std::move(a));
         }
         auto shared = std::make_shared<std::vector<float>>(std::move(data));
         a.view = add_view(4 * shared->size(), 0, 0, [shared](ViewOut& out) {
@@ -507,11 +422,69 @@ private:
         return out;
     }
 
+    int add_compressed(CompressedAccessor c, int target) {
+        Accessor a;
+        a.component = c.component;
+        a.normalized = c.normalized;
+        a.count = c.count;
+        a.type = c.type;
+        a.min = std::move(c.min);
+        a.max = std::move(c.max);
+        const int stride = target == kArrayBuffer ? int(c.view.stride) : 0;
+        a.view = add_meshopt_view(std::move(c.view), target, stride);
+        return add_accessor(std::move(a));
+    }
+
+    // --compress: the mesh quantized (KHR_mesh_quantization) and meshopt-encoded
+    // (EXT_meshopt_compression), never sparse; see io/gltf_compress.h.
+    void plan_compressed_mesh() {
+        const PoseSet& poses = *poses_;
+        const size_t m = poses.vertex_count();
+        auto stored = [&](const std::vector<float>& key) {
+            std::vector<float> out(3 * m);
+            for (size_t v = 0; v < m; ++v) store(&key[3 * v], &out[3 * v]);
+            return out;
+        };
+        float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (const auto& key : poses.positions)
+            for (size_t v = 0; v < m; ++v) {
+                float x[3];
+                store(&key[3 * v], x);
+                for (int c = 0; c < 3; ++c)
+                    lo[c] = std::min(lo[c], x[c]), hi[c] = std::max(hi[c], x[c]);
+            }
+        grid_ = position_grid(lo, hi);
+        const MeshCompressor mesh(*grid_, stored(poses.positions[0]).data(),
+                                  stored(normals_[0]).data(), m);
+        position_ = add_compressed(mesh.positions(), kArrayBuffer);
+        normal_ = add_compressed(mesh.normals(), kArrayBuffer);
+        color_ = poses.has_colors()
+                     ? add_compressed(MeshCompressor::colors(poses.colors[0]), kArrayBuffer)
+                     : -1;
+        target_accessors_.clear();
+        for (size_t k = 1; k < poses.keyframe_count(); ++k) {
+            int p = add_compressed(mesh.position_deltas(stored(poses.positions[k]).data()),
+                                   kArrayBuffer);
+            int n = add_compressed(mesh.normal_deltas(stored(normals_[k]).data()), kArrayBuffer);
+            target_accessors_.push_back({p, n});
+        }
+        indices_ = add_compressed(MeshCompressor::triangles(triangles_), kElementArrayBuffer);
+    }
+
     // Lays out every accessor and buffer view (nothing is written yet).
     void plan() {
         views_.clear();
         accessors_.clear();
-        buffer_length_ = 0;
+        buffer_length_ = fallback_length_ = 0;
+        grid_.reset();
+        if (options_.compress)
+            plan_compressed_mesh();
+        else
+            plan_mesh();
+        plan_animation();
+    }
+
+    void plan_mesh() {
         const PoseSet& poses = *poses_;
         position_ = add_vec3({poses.positions[0].data(), nullptr}, true);
         normal_ = add_vec3({normals_[0].data(), nullptr}, false);
@@ -523,7 +496,9 @@ private:
             target_accessors_.push_back({p, n});
         }
         indices_ = add_triangle_indices();
+    }
 
+    void plan_animation() {
         input_ = output_ = -1;
         const size_t targets = target_count();
         if (times_.empty() || targets == 0) return;
@@ -540,11 +515,11 @@ private:
             if (n == 1) out = std::vector<float>(out.begin() + targets, out.begin() + 2 * targets);
             interpolation_ = n == 1 ? "STEP" : "CUBICSPLINE";
             input_ = add_floats(key_times_as_float(keys.times), true);
-            output_ = add_floats(std::move(out), false);
+            output_ = add_floats(std::move(out), false, targets);
         } else {
             interpolation_ = times_.size() == 1 ? "STEP" : "LINEAR";
             input_ = add_floats(key_times_as_float(times_), true);
-            output_ = add_floats(std::move(weights_), false);
+            output_ = add_floats(std::move(weights_), false, targets);
         }
     }
 
@@ -565,12 +540,22 @@ private:
         j.key("asset").begin_object();
         j.field("generator", "keybake " KEYBAKE_VERSION).field("version", "2.0");
         j.end_object();
+        if (options_.compress)
+            for (const char* list : {"extensionsUsed", "extensionsRequired"})
+                j.key(list).begin_array().value(kMeshopt).value(kQuantization).end_array();
         j.field("scene", 0);
         j.key("scenes").begin_array().begin_object();
         j.key("nodes").begin_array().value(0).end_array();
         j.end_object().end_array();
         j.key("nodes").begin_array().begin_object();
         j.field("name", name).field("mesh", 0);
+        if (grid_) {  // grid coordinates -> positions
+            j.key("translation").begin_array();
+            for (float o : grid_->offset) j.number(o);
+            j.end_array().key("scale").begin_array();
+            for (int c = 0; c < 3; ++c) j.number(grid_->scale);
+            j.end_array();
+        }
         j.end_object().end_array();
 
         j.key("meshes").begin_array().begin_object();
@@ -656,10 +641,21 @@ private:
 
         j.key("bufferViews").begin_array();
         for (const View& v : views_) {
-            j.begin_object().field("buffer", 0);
+            j.begin_object().field("buffer", v.buffer);
             j.field("byteOffset", uint64_t(v.offset)).field("byteLength", uint64_t(v.length));
             if (v.stride) j.field("byteStride", v.stride);
             if (v.target) j.field("target", v.target);
+            if (v.meshopt) {
+                const MeshoptView& e = *v.meshopt;
+                j.key("extensions").begin_object().key(kMeshopt).begin_object();
+                j.field("buffer", 0).field("byteOffset", uint64_t(v.meshopt_offset));
+                j.field("byteLength", uint64_t(e.data.size()));
+                j.field("byteStride", uint64_t(e.stride)).field("count", uint64_t(e.count));
+                j.field("mode", meshopt_mode_name(e.mode));
+                if (e.filter != MeshoptFilter::none)
+                    j.field("filter", meshopt_filter_name(e.filter));
+                j.end_object().end_object();
+            }
             j.end_object();
         }
         j.end_array();
@@ -670,7 +666,14 @@ private:
             std::string bin = std::filesystem::path(gltf_buffer_path(path_)).filename().string();
             j.field("uri", uri_escape(bin));
         }
-        j.end_object().end_array();
+        j.end_object();
+        if (options_.compress) {  // what the views decode into; a viewer allocates it
+            j.begin_object().field("byteLength", uint64_t(fallback_length_));
+            j.key("extensions").begin_object().key(kMeshopt).begin_object();
+            j.field("fallback", true).end_object().end_object();
+            j.end_object();
+        }
+        j.end_array();
         j.end_object();
         return j.take();
     }
@@ -679,13 +682,14 @@ private:
         static const char zeros[4] = {0, 0, 0, 0};
         size_t at = 0;
         for (const View& v : views_) {
-            file.write(zeros, v.offset - at);
+            file.write(zeros, v.stored_offset() - at);
             ViewOut out{file};
             v.write(out);
-            if (out.written != v.length)
-                throw std::logic_error("glTF writer: view planned as " + std::to_string(v.length) +
-                                       " bytes wrote " + std::to_string(out.written));
-            at = v.offset + v.length;
+            if (out.written != v.stored_length())
+                throw std::logic_error("glTF writer: view planned as " +
+                                       std::to_string(v.stored_length()) + " bytes wrote " +
+                                       std::to_string(out.written));
+            at = v.stored_offset() + v.stored_length();
         }
         file.write(zeros, buffer_length_ - at);
     }
@@ -704,7 +708,9 @@ private:
 
     std::vector<View> views_;
     std::vector<Accessor> accessors_;
-    size_t buffer_length_ = 0;
+    size_t buffer_length_ = 0;          // buffer 0 (the .glb's BIN chunk, the .bin)
+    size_t fallback_length_ = 0;        // buffer 1, --compress only
+    std::optional<PositionGrid> grid_;  // --compress: the node's transform
     int position_ = -1, normal_ = -1, color_ = -1, indices_ = -1, input_ = -1, output_ = -1;
     std::vector<std::pair<int, int>> target_accessors_;  // POSITION, NORMAL per target
     const char* interpolation_ = "LINEAR";
@@ -715,8 +721,6 @@ private:
 
 std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfOptions& options,
                                             std::vector<std::string>* notes) {
-    if (options.compress)
-        throw UnavailableError(path + ": --compress (meshopt compression) is not in this build");
     return std::make_unique<GltfWriter>(path, options, notes);
 }
 

@@ -20,8 +20,11 @@ struct GltfOptions {
     // Morph target accessors with few moving vertices (delta exactly 0 elsewhere) as sparse
     // accessors: when smaller (auto_), always (on), never (off).
     enum class Sparse { auto_, on, off } sparse = Sparse::auto_;
-    // KHR_mesh_quantization + EXT_meshopt_compression. Not implemented yet: make_gltf_writer
-    // throws UnavailableError when set.
+    // KHR_mesh_quantization + EXT_meshopt_compression, as gltfpack writes them: positions on
+    // a 15-bit grid (the node's translation and scale map it back), octahedral normals,
+    // every buffer view meshopt-encoded, no sparse accessors (`sparse` is ignored).
+    // Every coordinate is within half a grid step (1.53e-5 of the longest side of the
+    // keyframes' box) times sum_k |w_k| (1, or a little more where the weights overshoot).
     bool compress = false;
     // The poses are Z-up (Blender): positions and normals are stored rotated to glTF's Y-up,
     // (x, y, z) -> (x, z, -y), in the data itself (no node rotation).
@@ -33,7 +36,7 @@ struct GltfOptions {
 // have no faces. Non-fatal problems are appended to *notes (when not null) as one line of
 // text each, without a prefix (print them as "Warning: <note>"), during begin() and
 // finish(): an exact curve that fell back to sampled keys, more than 64 morph targets,
-// colours that differ between poses (only pose 0's are written).
+// colours that differ between poses (only pose 0's are written), --sparse on with --compress.
 std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfOptions& options,
                                             std::vector<std::string>* notes);
 

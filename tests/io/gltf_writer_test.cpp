@@ -690,12 +690,6 @@ TEST(GltfWriter, FailedBakeLeavesThePreviousFile) {
     EXPECT_EQ(files_in(dir), std::vector<std::string>{"a.glb"});
 }
 
-TEST(GltfWriter, CompressIsUnavailable) {
-    GltfOptions o;
-    o.compress = true;
-    EXPECT_THROW(make_gltf_writer("/tmp/x.glb", o, nullptr), UnavailableError);
-}
-
 // The size budget: a dense .glb of an 11-pose ~20k-vertex figure is within 5% of the
 // bytes its positions, normals, colours and indices need.
 TEST(GltfWriter, DenseSizeIsCloseToThePayload) {
