@@ -1,0 +1,67 @@
+#include "render/contact_sheet.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "render/label_font.h"
+
+namespace kb {
+
+ContactSheetLayout contact_sheet_layout(int cells, const ContactSheetSettings& s) {
+    ContactSheetLayout l;
+    l.columns = s.columns > 0 ? s.columns : int(std::ceil(std::sqrt(double(cells)) - 1e-9));
+    if (l.columns < 1) l.columns = 1;
+    if (l.columns > cells && cells > 0) l.columns = cells;
+    l.rows = cells > 0 ? (cells + l.columns - 1) / l.columns : 1;
+    l.width = l.pad + l.columns * (s.cell_width + l.pad);
+    l.height = l.pad + l.rows * (s.cell_height + l.label_height + l.pad);
+    return l;
+}
+
+Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh& mesh,
+                           const std::vector<std::string>& labels, const ViewSettings& view,
+                           const DrawStyle& style, const ContactSheetSettings& s) {
+    const int p = int(poses.keyframe_count());
+    const size_t m = poses.vertex_count();
+    ContactSheetLayout layout = contact_sheet_layout(p, s);
+
+    Bounds all;
+    bool first = true;
+    for (int k = 0; k < p; ++k) grow_bounds(all, mesh_bounds(poses.positions[k].data(), m), first);
+    Framing framing = frame_bounds(all, view, double(s.cell_width) / s.cell_height, false);
+    Camera camera = camera_for(framing, view, 0);
+
+    Image sheet(layout.width, layout.height, 4);
+    uint8_t bg[4] = {0, 0, 0, 0};
+    if (!style.transparent)
+        for (int c = 0; c < 3; ++c) bg[c] = uint8_t(std::lround(style.background[c] * 255));
+    if (!style.transparent) bg[3] = 255;
+    for (size_t i = 0; i < sheet.pixels.size(); i += 4) std::memcpy(&sheet.pixels[i], bg, 4);
+    float luma =
+        0.3f * style.background[0] + 0.6f * style.background[1] + 0.1f * style.background[2];
+    const uint8_t ink_light[3] = {225, 225, 230}, ink_dark[3] = {30, 30, 35},
+                  ink_grey[3] = {128, 128, 128};
+    const uint8_t* ink = style.transparent ? ink_grey : luma > 0.5f ? ink_dark : ink_light;
+
+    MeshRenderer renderer(gl, mesh, s.cell_width, s.cell_height, s.samples);
+    Image cell;
+    for (int k = 0; k < p; ++k) {
+        const float* colors = poses.blends_colors() ? poses.colors[k].data()
+                              : poses.has_colors()  ? poses.colors[0].data()
+                                                    : nullptr;
+        renderer.render(poses.positions[k].data(), colors, camera, style, cell);
+        int x0 = layout.cell_x(k, s.cell_width), y0 = layout.cell_y(k, s.cell_height);
+        for (int y = 0; y < s.cell_height; ++y)
+            std::memcpy(sheet.at(x0, y0 + y), cell.at(0, y), size_t(s.cell_width) * 4);
+
+        std::string text = k < int(labels.size()) ? labels[k] : std::to_string(k);
+        int scale = label_width(text, 2) <= s.cell_width ? 2 : 1;
+        while (!text.empty() && label_width(text, scale) > s.cell_width) text.pop_back();
+        int tx = x0 + (s.cell_width - label_width(text, scale)) / 2;
+        int ty = y0 + s.cell_height + (layout.label_height - 7 * scale) / 2;
+        draw_label(sheet, tx, ty, text, scale, ink);
+    }
+    return sheet;
+}
+
+}  // namespace kb

@@ -1,0 +1,42 @@
+#pragma once
+// Where rendered frames go: PNG files encoded on worker threads while the next frames
+// render, or one animated GIF. Both take frames in increasing order from one thread.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "render/image_files.h"
+
+namespace kb {
+
+class FrameWriter {
+public:
+    virtual ~FrameWriter() = default;
+    // Queues the frame and returns; waits only while the queue is full. Rethrows the
+    // first error a worker hit (the frames written before it stay, complete).
+    virtual void submit(int64_t frame, Image&& image) = 0;
+    // Waits for every queued frame to be final. Rethrows the first error.
+    virtual void finish() = 0;
+    // An image buffer to render the next frame into: one the workers are done with when
+    // there is one (no allocation, no page faults), else an empty image.
+    virtual Image spare_image() = 0;
+    // Stops after the frames being encoded now; queued ones are dropped (interrupted runs).
+    virtual void abandon() = 0;
+    // The files made final so far, in frame order.
+    virtual std::vector<std::string> outputs() const = 0;
+    // Seconds spent encoding and writing, summed over the workers.
+    virtual double encode_seconds() const = 0;
+};
+
+// One PNG per frame, named by `name_of(frame)`, encoded by `threads` workers (<= 0: one per
+// hardware thread). alpha: write RGBA, else RGB.
+std::unique_ptr<FrameWriter> make_png_writer(std::function<std::string(int64_t)> name_of,
+                                             bool alpha, const PngSettings& settings, int threads);
+
+// All frames as one looping GIF at `fps`, encoded on one worker thread in frame order.
+std::unique_ptr<FrameWriter> make_gif_writer(const std::string& path, double fps);
+
+}  // namespace kb

@@ -1,0 +1,53 @@
+#pragma once
+// The GL side of a render: shaders, the mesh's buffers, a (multisampled) framebuffer, one
+// draw and the read back. Every call must come from the thread where the GlContext is
+// current.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/image.h"
+
+namespace kb {
+
+class GlContext;
+
+struct DrawStyle {
+    bool flat = false;       // facet normals from screen derivatives, not the vertex normals
+    bool wireframe = false;  // the polygon edges drawn over the shaded surface
+    bool transparent = false;
+    float background[3] = {0.18f, 0.19f, 0.21f};  // sRGB, when not transparent
+    float clay[3] = {0.78f, 0.74f, 0.70f};        // sRGB surface colour without vertex colours
+    float wire[3] = {0.06f, 0.06f, 0.08f};
+};
+
+class GlScene {
+public:
+    // triangles: 3 indices each; edges: 2 indices each (the polygon outlines, for the
+    // wireframe). samples: multisample count (1: none), clamped to what GL offers.
+    GlScene(const GlContext& context, size_t vertex_count, const std::vector<uint32_t>& triangles,
+            const std::vector<uint32_t>& edges, int width, int height, int samples);
+    ~GlScene();
+    GlScene(const GlScene&) = delete;
+    GlScene& operator=(const GlScene&) = delete;
+
+    int samples() const { return samples_; }  // as the framebuffer was made
+
+    // positions, normals: #V by 3 (normals unused when style.flat); colors: #V by 4 in
+    // [0, 1], or null for the clay colour.
+    void draw(const float* positions, const float* normals, const float* colors,
+              const Camera& camera, const DrawStyle& style);
+    // The last draw as RGBA, top row first. With a transparent background the colours are
+    // un-premultiplied (straight alpha, as PNG stores it).
+    void read(Image& image, bool transparent);
+
+private:
+    unsigned program_ = 0, vao_ = 0, buffers_[5] = {};  // positions normals colors tris edges
+    unsigned fbo_ = 0, resolve_fbo_ = 0, renderbuffers_[3] = {};
+    int width_, height_, samples_ = 1;
+    size_t vertex_count_, triangle_indices_, edge_indices_;
+    int u_mvp_ = -1, u_view_ = -1, u_flat_ = -1, u_mode_ = -1, u_up_ = -1, u_wire_ = -1;
+};
+
+}  // namespace kb

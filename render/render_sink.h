@@ -1,0 +1,55 @@
+#pragma once
+// The renderer as a FrameSink: every frame the bake loop hands over is drawn from one
+// fixed framing and queued for encoding, while the loop blends the next one.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/backend.h"
+#include "core/bake.h"
+#include "core/frame_sink.h"
+#include "render/camera.h"
+#include "render/frame_writers.h"
+#include "render/mesh_renderer.h"
+
+namespace kb {
+
+class RenderSink final : public FrameSink {
+public:
+    // orbit_frames > 0: a turntable, frame i seen from the azimuth + 360° i / orbit_frames.
+    RenderSink(MeshRenderer& renderer, const Framing& framing, const ViewSettings& view,
+               const DrawStyle& style, FrameWriter& writer, int64_t orbit_frames = 0);
+
+    void write_frame(const Frame& frame) override;
+    void finish() override { writer_.finish(); }
+    std::vector<std::string> outputs() const override { return writer_.outputs(); }
+
+    double render_seconds() const { return render_seconds_; }  // normals + draw + read back
+
+private:
+    MeshRenderer& renderer_;
+    Framing framing_;
+    ViewSettings view_;
+    DrawStyle style_;
+    FrameWriter& writer_;
+    int64_t orbit_frames_;
+    double render_seconds_ = 0;
+};
+
+// The bounds of all the frames whose weights `weights_of` gives for f in [range): each is
+// blended with the backend (cheap next to drawing it) so the camera can be framed once.
+// Consecutive frames with equal weights are blended once.
+Bounds bounds_over_frames(Backend& backend, const PoseSet& poses, FrameRange range,
+                          const std::function<std::vector<KeyWeight>(int64_t)>& weights_of,
+                          const std::atomic<int>* cancel = nullptr);
+
+// Drives a sink through frames [range) whose weights (and times) are given per frame,
+// for turntables: a fixed pose is blended once, an animation blended per frame. Throws
+// Cancelled when `cancel` becomes non-zero.
+BakeTimings drive_frames(const PoseSet& poses, Backend& backend, FrameSink& sink, FrameRange range,
+                         const std::function<std::vector<KeyWeight>(int64_t)>& weights_of,
+                         const std::function<double(int64_t)>& time_of, const BakeHooks& hooks);
+
+}  // namespace kb
