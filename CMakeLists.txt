@@ -74,3 +74,9 @@ endif()
 # tests to keybake_tests) and define KEYBAKE_HAS_RENDER / KEYBAKE_HAS_CUDA for cli/.
 add_subdirectory(render)
 add_subdirectory(cuda)
+
+# libFuzzer targets for the readers and parsers (clang only; docs/reliability.md).
+option(KEYBAKE_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(KEYBAKE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -21,6 +21,28 @@ std::string number_text(double value) {
     return std::string(buf, res.ptr);
 }
 
+// A token as an error message shows it: quoted, at most 32 characters, bytes that are not
+// printable ASCII as \xNN (a times file may hold anything, and a message stays one line).
+std::string quoted(std::string_view token) {
+    static const char hex[] = "0123456789abcdef";
+    std::string s = "\"";
+    for (size_t i = 0; i < token.size(); ++i) {
+        if (i == 32) {
+            s += "...";
+            break;
+        }
+        auto c = static_cast<unsigned char>(token[i]);
+        if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
+            s += char(c);
+        } else {
+            s += "\\x";
+            s += hex[c >> 4];
+            s += hex[c & 15];
+        }
+    }
+    return s + "\"";
+}
+
 bool is_separator(char c) {
     return c == ',' || c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
 }
@@ -134,14 +156,11 @@ std::vector<double> parse_times(const std::string& text, const std::string& sour
         double value = 0;
         auto res = std::from_chars(digits.data(), digits.data() + digits.size(), value);
         if (res.ec == std::errc::result_out_of_range)
-            throw InputError(where(values.size() + 1) + "out of range: \"" + std::string(token) +
-                             "\"");
+            throw InputError(where(values.size() + 1) + "out of range: " + quoted(token));
         if (res.ec != std::errc() || res.ptr != digits.data() + digits.size())
-            throw InputError(where(values.size() + 1) + "not a number: \"" + std::string(token) +
-                             "\"");
+            throw InputError(where(values.size() + 1) + "not a number: " + quoted(token));
         if (!std::isfinite(value))
-            throw InputError(where(values.size() + 1) + "not a finite number: \"" +
-                             std::string(token) + "\"");
+            throw InputError(where(values.size() + 1) + "not a finite number: " + quoted(token));
         values.push_back(value);
         comma_pending = false;
     }
@@ -169,12 +188,12 @@ FrameRange parse_frame_range(const std::string& spec, int64_t frame_count) {
     int64_t first = 0;
     int64_t last = frame_count;
     if (!a_text.empty() && !parse_frame_number(a_text, first))
-        throw fail("\"" + std::string(a_text) + "\" is not a frame number (a whole number >= 0)");
+        throw fail(quoted(a_text) + " is not a frame number (a whole number >= 0)");
     if (single) {
         if (first == INT64_MAX) throw fail("frame number too large");
         last = first + 1;
     } else if (!b_text.empty() && !parse_frame_number(b_text, last)) {
-        throw fail("\"" + std::string(b_text) + "\" is not a frame number (a whole number >= 0)");
+        throw fail(quoted(b_text) + " is not a frame number (a whole number >= 0)");
     }
 
     bool end_given = single || !b_text.empty();

@@ -74,8 +74,8 @@ void expand_list(const std::string& list, std::vector<std::string>& out) {
         if (p.is_relative()) p = base / p;
         std::error_code ec;
         if (!fs::is_regular_file(p, ec))
-            throw InputError(list + ": line " + std::to_string(number) + ": no such file: " +
-                             p.string());
+            throw InputError(list + ": line " + std::to_string(number) +
+                             ": no such file: " + p.string());
         out.push_back(p.string());
     }
     if (out.size() == before) throw InputError(list + ": list file names no poses");
@@ -113,6 +113,9 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
         size_t count = std::min(batch, paths.size() - start);
         pool.run(count, [&](size_t i) { meshes[i] = read_mesh(paths[start + i]); });
         for (size_t i = 0; i < count; ++i) {
+            // A pose of no vertices would bake into empty (and, for glTF, invalid) files.
+            if (start + i == 0 && meshes[i].vertex_count() == 0)
+                throw InputError(paths[0] + ": no vertices (nothing to bake)");
             std::string w = add_pose(set, std::move(meshes[i]), paths[start + i]);
             meshes[i] = Mesh();
             if (!w.empty()) warnings.push_back(std::move(w));

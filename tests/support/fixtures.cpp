@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -39,7 +40,21 @@ std::string read_file(const std::string& path) {
     return s.str();
 }
 
-RunResult run_keybake(const std::vector<std::string>& args) {
+bool address_sanitizer_build() {
+#if defined(__SANITIZE_ADDRESS__)
+    return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    return true;
+#else
+    return false;
+#endif
+#else
+    return false;
+#endif
+}
+
+RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& options) {
     int out_pipe[2], err_pipe[2];
     if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
     pid_t pid = fork();
@@ -48,6 +63,15 @@ RunResult run_keybake(const std::vector<std::string>& args) {
         dup2(err_pipe[1], 2);
         close(out_pipe[0]);
         close(err_pipe[0]);
+        if (options.address_space_bytes > 0 && !address_sanitizer_build()) {
+            rlimit lim = {options.address_space_bytes, options.address_space_bytes};
+            if (setrlimit(RLIMIT_AS, &lim) != 0) _exit(126);
+        }
+        if (options.file_size_bytes > 0) {
+            signal(SIGXFSZ, SIG_IGN);  // kept across exec: writes fail with EFBIG instead
+            rlimit lim = {options.file_size_bytes, options.file_size_bytes};
+            if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(126);
+        }
         std::vector<char*> argv;
         std::string exe = KEYBAKE_EXE;
         argv.push_back(exe.data());
@@ -91,7 +115,8 @@ void write_test_ply(const std::string& path, const Mesh& mesh) {
     s += "element vertex " + std::to_string(mesh.vertex_count()) + "\n";
     s += "property float x\nproperty float y\nproperty float z\n";
     if (mesh.has_colors())
-        s += "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
+        s +=
+            "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
     s += "element face " + std::to_string(mesh.face_count()) + "\n";
     s += "property list uchar int vertex_indices\nend_header\n";
     for (size_t v = 0; v < mesh.vertex_count(); ++v) {

@@ -19,8 +19,22 @@ struct RunResult {
     std::string err;
     long max_rss_kib = 0;  // peak resident memory of the run
 };
+// Limits applied to the child before it runs keybake.
+struct RunOptions {
+    // RLIMIT_AS (bytes, 0: none): a reader that allocates what a file claims instead of what
+    // it holds fails with bad_alloc under it. Not applied in AddressSanitizer builds, whose
+    // shadow memory needs terabytes of address space (max_rss_kib still tells).
+    size_t address_space_bytes = 0;
+    // RLIMIT_FSIZE (bytes, 0: none), with SIGXFSZ ignored: a write that would grow a file
+    // past it fails with EFBIG, as a write to a full disk fails with ENOSPC.
+    size_t file_size_bytes = 0;
+};
+
+// True when this binary (and so keybake, built with the same flags) runs under ASan.
+bool address_sanitizer_build();
+
 // Runs the built keybake binary with `args` (no shell involved).
-RunResult run_keybake(const std::vector<std::string>& args);
+RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& options = {});
 
 // Writes a mesh as a binary little-endian PLY with float xyz, uchar RGBA colours when
 // present and `list uchar int vertex_indices` faces. Independent of io/'s writers.

@@ -1,0 +1,178 @@
+#pragma once
+// What each fuzz target does with one input, shared by the libFuzzer targets in tests/fuzz
+// and by tests/io/fuzz_regressions_test.cpp, which replays the saved findings and the seeds.
+// Each function returns "" when the input was handled correctly: parsed into a result that
+// passes the checks below, or refused with kb::InputError whose message starts where it
+// should. Otherwise it returns what is wrong. Any other exception escapes: also a finding.
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.h"
+#include "core/mesh.h"
+#include "core/timeline.h"
+#include "io/frame_pattern.h"
+#include "io/inputs.h"
+#include "io/mesh_reader.h"
+
+namespace kb::fuzz {
+
+// The invariants every loaded pose must keep (SPEC §5, core/mesh.h).
+inline std::string check_mesh(const Mesh& m) {
+    const size_t v = m.vertex_count();
+    if (m.positions.size() != 3 * v) return "positions are not #V by 3";
+    for (float p : m.positions)
+        if (!std::isfinite(p)) return "a position is not finite";
+    if (!m.colors.empty()) {
+        if (m.colors.size() != 4 * v) return "colours are not #V by 4";
+        for (float c : m.colors)
+            if (!(c >= 0.0f && c <= 1.0f)) return "a colour is outside [0,1]";
+    }
+    if (m.face_offsets.empty()) {
+        if (!m.face_indices.empty()) return "face indices without face offsets";
+        return {};
+    }
+    if (m.face_offsets.front() != 0) return "face_offsets does not start at 0";
+    if (m.face_offsets.back() != m.face_indices.size()) return "face_offsets does not end at #I";
+    for (size_t f = 0; f + 1 < m.face_offsets.size(); ++f)
+        if (m.face_offsets[f + 1] < m.face_offsets[f] + 3) return "a face of fewer than 3 vertices";
+    for (uint32_t i : m.face_indices)
+        if (i >= v) return "a face index out of range";
+    return {};
+}
+
+// A message names the file first, and quotes what it found in a few characters: a
+// 10 MB garbage token must not become a 10 MB message.
+constexpr size_t kMaxMessage = 1024;
+
+inline std::string check_error(const InputError& e, const std::string& name) {
+    std::string_view what = e.what();
+    if (what.substr(0, name.size() + 2) != name + ": ")
+        return "the message does not start with the file name: " + std::string(what);
+    if (what.size() > kMaxMessage)
+        return "a message of " + std::to_string(what.size()) +
+               " bytes: " + std::string(what.substr(0, 200));
+    return {};
+}
+
+inline std::string check_ply(const char* data, size_t size) {
+    const std::string name = "fuzz.ply";
+    try {
+        return check_mesh(parse_ply(data, size, name));
+    } catch (const InputError& e) {
+        return check_error(e, name);
+    }
+}
+
+inline std::string check_off(const char* data, size_t size) {
+    const std::string name = "fuzz.off";
+    try {
+        return check_mesh(parse_off(data, size, name));
+    } catch (const InputError& e) {
+        return check_error(e, name);
+    }
+}
+
+// --times-file contents: parse_times, then a timeline from them (2 or more values).
+inline std::string check_times(const char* data, size_t size) {
+    const std::string name = "times.txt";
+    std::vector<double> times;
+    try {
+        times = parse_times(std::string(data, size), name);
+    } catch (const InputError& e) {
+        return check_error(e, name);
+    }
+    if (times.empty()) return "parse_times returned no times";
+    for (double t : times)
+        if (!std::isfinite(t)) return "parse_times returned a time that is not finite";
+    try {
+        Timeline tl = make_timeline(times.size(), 0, times, 30);
+        for (size_t k = 1; k < tl.key_times.size(); ++k)
+            if (!(tl.key_times[k] > tl.key_times[k - 1])) return "key times are not increasing";
+        int64_t n = tl.frame_count();
+        if (n < 1 || n > 100000001) return "frame count " + std::to_string(n) + " out of bounds";
+        const double slack =
+            1e-6 * (1 + std::fabs(tl.key_times.front()) + std::fabs(tl.key_times.back()));
+        if (!(tl.frame_time(n - 1) <= tl.key_times.back() + slack))
+            return "the last frame is after the last keyframe";
+    } catch (const InputError&) {
+    }
+    return {};
+}
+
+// The first line is a frame count (1 to 10^8, anything else reads as 61); the rest is
+// given to parse_frame_range as --frames, and to parse_frame_pattern as -o.
+inline std::string check_frames(const char* data, size_t size) {
+    std::string_view all(data, size);
+    size_t nl = all.find('\n');
+    std::string_view count_text = all.substr(0, nl);
+    std::string spec(nl == std::string_view::npos ? std::string_view() : all.substr(nl + 1));
+    spec = spec.substr(0, spec.find('\0'));  // a command-line argument ends at a NUL
+    int64_t count = 61;
+    auto r = std::from_chars(count_text.data(), count_text.data() + count_text.size(), count);
+    if (r.ec != std::errc() || count < 1 || count > 100000000) count = 61;
+
+    try {
+        FrameRange range = parse_frame_range(spec, count);
+        if (!(range.first >= 0 && range.first < range.last && range.last <= count))
+            return "range [" + std::to_string(range.first) + ", " + std::to_string(range.last) +
+                   ") outside [0, " + std::to_string(count) + ")";
+    } catch (const InputError& e) {
+        if (std::string_view(e.what()).substr(0, 9) != "--frames ")
+            return std::string("the message does not name --frames: ") + e.what();
+    }
+    try {
+        if (auto pattern = parse_frame_pattern(spec)) {
+            if (pattern->width > 18) return "frame field width over 18";
+            for (int64_t f : {int64_t(0), count - 1, int64_t(99999999)}) {
+                std::string name = pattern->format(f);
+                std::string digits = std::to_string(f);
+                if (name.size() < pattern->prefix.size() + digits.size() + pattern->suffix.size())
+                    return "a formatted name lost characters";
+                if (name.compare(0, pattern->prefix.size(), pattern->prefix) != 0)
+                    return "a formatted name does not start with the prefix";
+            }
+        }
+    } catch (const InputError& e) {
+        if (std::string_view(e.what()).substr(0, spec.size()) != spec)
+            return std::string("the message does not start with the pattern: ") + e.what();
+    }
+    return {};
+}
+
+// File names as a directory gives them: natural_less must be a strict weak order, or
+// std::sort on a directory listing is undefined behaviour. The input is up to three names
+// separated by '\n'.
+inline std::string check_names(const char* data, size_t size) {
+    std::vector<std::string> names;
+    std::string_view all(data, size);
+    while (names.size() < 3) {
+        size_t nl = all.find('\n');
+        names.emplace_back(all.substr(0, nl));
+        if (nl == std::string_view::npos) break;
+        all.remove_prefix(nl + 1);
+    }
+    while (names.size() < 3) names.push_back(names.back() + "0");
+    auto less = [](const std::string& a, const std::string& b) { return natural_less(a, b); };
+    for (const std::string& a : names)
+        if (less(a, a)) return "natural_less(a, a) is true for \"" + a + "\"";
+    for (const std::string& a : names)
+        for (const std::string& b : names) {
+            if (less(a, b) && less(b, a)) return "natural_less is not asymmetric";
+            for (const std::string& c : names) {
+                if (less(a, b) && less(b, c) && !less(a, c))
+                    return "natural_less is not transitive";
+                // incomparability (neither is less) must be transitive too
+                bool ab = !less(a, b) && !less(b, a), bc = !less(b, c) && !less(c, b);
+                if (ab && bc && (less(a, c) || less(c, a)))
+                    return "natural_less: equivalence is not transitive";
+            }
+        }
+    return {};
+}
+
+}  // namespace kb::fuzz
