@@ -23,7 +23,9 @@ find_package(meshoptimizer REQUIRED)
 
 set(KB_WARNINGS -Wall -Wextra -Wshadow -Wno-unused-parameter)
 if(KEYBAKE_WERROR)
-  list(APPEND KB_WARNINGS -Werror)
+  # -Wrestrict stays a warning: GCC 12 reports it falsely inside std::string's operator+
+  # (GCC bug 105329).
+  list(APPEND KB_WARNINGS -Werror -Wno-error=restrict)
 endif()
 
 # core + io: everything but the command line.
