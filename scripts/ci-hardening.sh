@@ -30,8 +30,11 @@ run_asan() {
   # The renderer (OSMesa's llvmpipe, OpenImageIO) and CUDA are left out: uninstrumented
   # libraries that spawn threads and JIT code make ASan runs slow and noisy, and CUDA's
   # driver does not run under ASan. Everything else is built and tested.
+  # clang: GCC 12's UBSan instrumentation triples the compile time of the template-heavy
+  # tests (36 s against 12 s for tests/io/gltf_writer_test.cpp); the -Werror build above
+  # and the release build are GCC, so both compilers see the code.
   local flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" \
+  CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DKEYBAKE_TESTS=ON \
     -DKEYBAKE_RENDER=OFF -DKEYBAKE_CUDA=OFF >/dev/null
   cmake --build build-asan -j"$jobs"

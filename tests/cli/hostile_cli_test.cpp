@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/mesh_reader.h"
@@ -252,21 +253,35 @@ TEST_F(HostileCli, TimesFileProblemsNameTheFileAndLine) {
 }
 
 // A binary file cut at every byte offset of its body (and at every 5th of its header):
-// never a crash or a silent short mesh, always a message that says where.
+// never a crash or a silent short mesh, always a message that says where. The runs go
+// four at a time (each is a process start and a few milliseconds of work).
 void expect_every_truncation_refused(const std::string& dir, const std::string& name,
                                      const std::string& bytes, size_t body) {
-    std::string path = dir + "/" + name;
-    for (size_t cut = 0; cut < bytes.size(); cut += cut < body ? 5 : 1) {
-        test::write_file(path, bytes.substr(0, cut));
-        auto r = run_bounded({"info", path});
-        ASSERT_EQ(r.code, 2) << "cut at byte " << cut << ": " << r.err << r.out;
-        ASSERT_EQ(r.err.rfind("Error: " + path + ": ", 0), 0u) << r.err;
+    std::vector<size_t> cuts;
+    for (size_t cut = 0; cut < bytes.size(); cut += cut < body ? 5 : 1) cuts.push_back(cut);
+    std::vector<test::RunResult> results(cuts.size());
+    std::vector<std::string> paths(cuts.size());
+    std::vector<std::thread> workers;
+    for (size_t w = 0; w < 4; ++w)
+        workers.emplace_back([&, w] {
+            for (size_t i = w; i < cuts.size(); i += 4) {
+                paths[i] = dir + "/cut" + std::to_string(cuts[i]) + "_" + name;
+                test::write_file(paths[i], bytes.substr(0, cuts[i]));
+                results[i] = run_bounded({"info", paths[i]});
+            }
+        });
+    for (std::thread& t : workers) t.join();
+    for (size_t i = 0; i < cuts.size(); ++i) {
+        const test::RunResult& r = results[i];
+        ASSERT_EQ(r.code, 2) << "cut at byte " << cuts[i] << ": " << r.err << r.out;
+        ASSERT_EQ(r.err.rfind("Error: " + paths[i] + ": ", 0), 0u) << r.err;
         bool placed = r.err.find("byte ") != std::string::npos ||
                       r.err.find("line ") != std::string::npos ||
-                      (cut == 0 && r.err.find("empty file") != std::string::npos);
-        ASSERT_TRUE(placed) << "cut at byte " << cut << ": no place in " << r.err;
+                      (cuts[i] == 0 && r.err.find("empty file") != std::string::npos);
+        ASSERT_TRUE(placed) << "cut at byte " << cuts[i] << ": no place in " << r.err;
         ASSERT_LT(r.max_rss_kib, kMaxRssKib);
     }
+    std::string path = dir + "/" + name;
     test::write_file(path, bytes);
     auto r = run_bounded({"info", path, "--json"});
     ASSERT_EQ(r.code, 0) << r.err;

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -159,12 +160,17 @@ std::vector<std::string> bake_args(const Poses& p, const std::string& output,
     return a;
 }
 
-// File name -> contents, for every plain file in `dir`.
+// File name -> size and 64-bit FNV-1a hash of the contents, for every plain file in `dir`
+// (hundreds of frames of megabytes each: not all held in memory).
 std::map<std::string, std::string> contents(const std::string& dir) {
     std::map<std::string, std::string> m;
-    for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_regular_file())
-            m[e.path().filename().string()] = test::read_file(e.path().string());
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (!e.is_regular_file()) continue;
+        std::string bytes = test::read_file(e.path().string());
+        uint64_t h = 14695981039346656037ull;
+        for (char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+        m[e.path().filename().string()] = std::to_string(bytes.size()) + ":" + std::to_string(h);
+    }
     return m;
 }
 
@@ -245,7 +251,7 @@ TEST(OutputSafety, FullDiskKeepsCompleteFramesAndLeavesNoPartialFile) {
     ASSERT_EQ(run_keybake(bake_args(p, ref + "/f_%04d.ply")).code, 0);
     auto reference = contents(ref);
     ASSERT_EQ(reference.size(), 61u);
-    size_t frame_bytes = reference.begin()->second.size();
+    size_t frame_bytes = std::stoul(reference.begin()->second);  // "size:hash"
 
     std::string d = test::scratch_dir("safety_full");
     PrivateTmpfs tmpfs;
@@ -344,8 +350,8 @@ class Interrupted : public ::testing::TestWithParam<int> {};
 
 TEST_P(Interrupted, KeepsCompleteFramesLeavesNoTemporariesAndResumes) {
     const int sig = GetParam();
-    // Big enough frames that the bake is still running when the signal comes.
-    const Poses& p = figure_poses(100000);
+    // Big enough frames (1.7 MB) that the bake is still running when the signal comes.
+    const Poses& p = figure_poses(50000);
     const std::vector<std::string> more = {"--fps", "60"};
     std::string ref = test::scratch_dir("safety_int_ref");
     ASSERT_EQ(run_keybake(bake_args(p, ref + "/f_%04d.ply", more)).code, 0);

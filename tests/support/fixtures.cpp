@@ -55,15 +55,24 @@ bool address_sanitizer_build() {
 }
 
 RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& options) {
+    // Everything the child needs is made before fork(): tests may run keybake from several
+    // threads, and the child of a threaded process should only call async-signal-safe
+    // functions. CLOEXEC: no other child inherits this run's pipes.
+    std::string exe = KEYBAKE_EXE;
+    std::vector<std::string> copy = args;
+    std::vector<char*> argv;
+    argv.push_back(exe.data());
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const bool limit_as = options.address_space_bytes > 0 && !address_sanitizer_build();
     int out_pipe[2], err_pipe[2];
-    if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
+    if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0)
+        throw std::runtime_error("pipe failed");
     pid_t pid = fork();
     if (pid == 0) {
-        dup2(out_pipe[1], 1);
+        dup2(out_pipe[1], 1);  // the duplicates are not close-on-exec
         dup2(err_pipe[1], 2);
-        close(out_pipe[0]);
-        close(err_pipe[0]);
-        if (options.address_space_bytes > 0 && !address_sanitizer_build()) {
+        if (limit_as) {
             rlimit lim = {options.address_space_bytes, options.address_space_bytes};
             if (setrlimit(RLIMIT_AS, &lim) != 0) _exit(126);
         }
@@ -72,14 +81,12 @@ RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& op
             rlimit lim = {options.file_size_bytes, options.file_size_bytes};
             if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(126);
         }
-        std::vector<char*> argv;
-        std::string exe = KEYBAKE_EXE;
-        argv.push_back(exe.data());
-        std::vector<std::string> copy = args;
-        for (auto& a : copy) argv.push_back(a.data());
-        argv.push_back(nullptr);
         execv(exe.c_str(), argv.data());
         _exit(127);
+    }
+    if (pid < 0) {
+        for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) close(fd);
+        throw std::runtime_error("fork failed");
     }
     close(out_pipe[1]);
     close(err_pipe[1]);
