@@ -27,21 +27,25 @@ run_werror() {
 
 run_asan() {
   stamp "asan: configure + build"
-  # The renderer (OSMesa's llvmpipe, OpenImageIO) and CUDA are left out: uninstrumented
-  # libraries that spawn threads and JIT code make ASan runs slow and noisy, and CUDA's
-  # driver does not run under ASan. Everything else is built and tested.
+  # Everything but CUDA is built and tested, the renderer included (OSMesa's llvmpipe and
+  # OpenImageIO are not instrumented; their process-lifetime allocations are suppressed in
+  # tests/sanitizers/lsan.supp). CUDA is left out: its runtime does not run under ASan and
+  # no GPU is here; the release build compiles and links it.
   # clang: GCC 12's UBSan instrumentation triples the compile time of the template-heavy
-  # tests (36 s against 12 s for tests/io/gltf_writer_test.cpp); the -Werror build above
-  # and the release build are GCC, so both compilers see the code.
+  # tests (36 s against 12 s for tests/io/gltf_writer_test.cpp); the -Werror build and the
+  # release build are GCC, so both compilers see the code.
   local flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-  CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" \
-    -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DKEYBAKE_TESTS=ON \
-    -DKEYBAKE_RENDER=OFF -DKEYBAKE_CUDA=OFF >/dev/null
+  CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+    -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" -DKEYBAKE_TESTS=ON \
+    -DKEYBAKE_RENDER=ON -DKEYBAKE_CUDA=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   stamp "asan: ctest"
-  # keybake itself (run by the CLI tests) inherits these.
+  # keybake itself (run by the CLI tests) and its renderer plugin inherit these.
   export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+  export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+  export KEYBAKE_GLTF_VALIDATOR="$root/scripts/validate-gltf.sh"
   ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 600
 }
 
