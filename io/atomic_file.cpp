@@ -70,6 +70,12 @@ void AtomicFile::flush() {
     buffer_.clear();
 }
 
+void AtomicFile::start_writeback() {
+#ifdef SYNC_FILE_RANGE_WRITE
+    if (fd_ >= 0) sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);
+#endif
+}
+
 void AtomicFile::write(const void* data, size_t size) {
     if (buffer_.size() + size <= kBufferSize) {
         buffer_.append(static_cast<const char*>(data), size);

@@ -23,6 +23,9 @@ public:
     // Hands everything written so far to the kernel (the slow fsync can then run on
     // another thread while the caller writes the next file). Throws OutputError.
     void flush();
+    // Asks the kernel to start writing the flushed bytes to disk now, without waiting, so the
+    // fsync of commit() has less left to do. Advisory: never fails.
+    void start_writeback();
     // Flushes, fsyncs, renames into place. Throws OutputError.
     void commit();
 

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <future>
 
@@ -185,38 +186,64 @@ public:
     }
 
     ~FrameMeshWriter() override {
-        if (committing_.valid()) committing_.wait();  // never unlink under a running fsync
+        for (Commit& c : committing_)
+            if (c.done.valid()) c.done.wait();  // never unlink under a running fsync
     }
 
-    // Frame f's fsync + rename runs on its own thread while frame f+1 is written, so the
-    // disk's sync latency does not stall the writes (the bytes written are the same).
+    // The fsync + rename of a written frame runs on its own thread while the next frames are
+    // written: up to kInFlight frames wait on the disk at once, so its sync latency neither
+    // stalls the writes nor serialises the syncs. The bytes are in the page cache already;
+    // each frame in flight holds only a file descriptor.
     void write_frame(const Frame& frame) override {
         auto file = std::make_unique<AtomicFile>(pattern_.format(frame.index));
         encoder_->write(*file, frame.positions, frame.colors);
         file->flush();
-        wait_for_commit();
-        pending_ = std::move(file);
-        committing_ = std::async(std::launch::async, [f = pending_.get()] { f->commit(); });
+        file->start_writeback();
+        if (committing_.size() >= kInFlight) wait_for_oldest();
+        AtomicFile* f = file.get();
+        committing_.push_back({std::move(file), std::async(std::launch::async, [f] { f->commit(); })});
     }
 
-    void finish() override { wait_for_commit(); }
+    // Frames are committed, and listed as outputs, in frame order.
+    void finish() override {
+        while (!committing_.empty()) wait_for_oldest();
+    }
 
     std::vector<std::string> outputs() const override { return outputs_; }
 
 private:
-    void wait_for_commit() {
-        if (!committing_.valid()) return;
-        committing_.get();  // rethrows the commit's OutputError
-        outputs_.push_back(pending_->path());
-        pending_.reset();
+    static constexpr size_t kInFlight = 4;
+
+    struct Commit {
+        std::unique_ptr<AtomicFile> file;
+        std::future<void> done;
+    };
+
+    void wait_for_oldest() {
+        Commit c = std::move(committing_.front());
+        committing_.pop_front();
+        try {
+            c.done.get();  // rethrows the commit's OutputError
+        } catch (...) {
+            // The later frames in flight are complete files: keep and list those that made it.
+            for (Commit& rest : committing_) {
+                try {
+                    rest.done.get();
+                    outputs_.push_back(rest.file->path());
+                } catch (...) {
+                }
+            }
+            committing_.clear();
+            throw;
+        }
+        outputs_.push_back(c.file->path());
     }
 
     FramePattern pattern_;
     MeshFormat format_;
     bool ascii_;
     std::unique_ptr<MeshEncoder> encoder_;
-    std::unique_ptr<AtomicFile> pending_;  // written, being committed
-    std::future<void> committing_;
+    std::deque<Commit> committing_;  // written, being committed, oldest first
     std::vector<std::string> outputs_;
 };
 
