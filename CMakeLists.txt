@@ -38,16 +38,22 @@ target_link_libraries(keybake_lib PUBLIC Threads::Threads
                       PRIVATE OpenMeshCore TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
 target_compile_definitions(keybake_lib PUBLIC KEYBAKE_VERSION="${PROJECT_VERSION}")
 
-# cli/render_command.cpp is added by render/CMakeLists.txt when the renderer is built.
+# The procedural figure (tests/support/figure.h): the shipped sample, the tests and the
+# meshes keybake bench renders.
+add_library(keybake_figure STATIC tests/support/figure.cpp)
+target_compile_options(keybake_figure PRIVATE ${KB_WARNINGS})
+target_link_libraries(keybake_figure PUBLIC keybake_lib)
+
+# cli/render_*.cpp are added by render/CMakeLists.txt when the renderer is built.
 file(GLOB KB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp bench/*.cpp)
-list(FILTER KB_CLI_SOURCES EXCLUDE REGEX "render_command\\.cpp$")
+list(FILTER KB_CLI_SOURCES EXCLUDE REGEX "/cli/render_[a-z_]+\\.cpp$")
 add_executable(keybake ${KB_CLI_SOURCES})
 target_compile_options(keybake PRIVATE ${KB_WARNINGS})
-target_link_libraries(keybake PRIVATE keybake_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(keybake PRIVATE keybake_lib keybake_figure CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # Writes the shipped sample (samples/wave) from the procedural figure in tests/support.
-add_executable(keybake-make-sample tools/make_sample.cpp tests/support/figure.cpp)
-target_link_libraries(keybake-make-sample PRIVATE keybake_lib)
+add_executable(keybake-make-sample tools/make_sample.cpp)
+target_link_libraries(keybake-make-sample PRIVATE keybake_figure)
 
 # Prints the weight tables of docs/schemes.md.
 add_executable(keybake-weights-table tools/weights_table.cpp)
@@ -59,10 +65,9 @@ if(KEYBAKE_TESTS)
   # tests/render and tests/cuda are added by render/ and cuda/ when those are built.
   file(GLOB_RECURSE KB_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
   list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/(render|cuda|fuzz)/")
-  add_executable(keybake_tests ${KB_TEST_SOURCES} tests/support/figure.cpp
-                               tests/support/fixtures.cpp)
+  add_executable(keybake_tests ${KB_TEST_SOURCES} tests/support/fixtures.cpp)
   target_compile_options(keybake_tests PRIVATE ${KB_WARNINGS})
-  target_link_libraries(keybake_tests PRIVATE keybake_lib OpenMeshCore TinyGLTF::TinyGLTF
+  target_link_libraries(keybake_tests PRIVATE keybake_lib keybake_figure OpenMeshCore TinyGLTF::TinyGLTF
                                             nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(keybake_tests PRIVATE
     KEYBAKE_EXE="$<TARGET_FILE:keybake>"

@@ -29,8 +29,17 @@ struct BenchOptions {
 // array size and threads, for m = 20k, 200k, 2M (and 10M unless quick).
 void bench_blend(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows);
 
+// The CUDA blend kernel's GB/s against a device-to-device copy of the same bytes, for the
+// same sizes, when the binary has CUDA and a device answers; otherwise one row saying why not.
+void bench_cuda(const BenchOptions& options, std::vector<BenchRow>& rows);
+
 // Per-frame binary PLY MB/s against a plain sequential write (fdatasync) of the same bytes
 // in the same directory; glTF bake seconds for 11 poses x 200k vertices, parse included.
 void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows);
+
+// Render frames/s at 1280x720 for ~40k and ~400k triangles, PNG included, against a bare
+// OSMesa draw-and-read loop of the same triangles, and PNG encoding alone (through the
+// renderer plugin); one row saying why not when the renderer is missing.
+void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows);
 
 }  // namespace kb

@@ -20,6 +20,13 @@ struct BenchSettings {
     std::string dir;
 };
 
+// Three significant digits without an exponent: 1190, 36.6, 0.255.
+std::string number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, v >= 100 ? "%.0f" : "%.3g", v);
+    return text;
+}
+
 int run_bench(const BenchSettings& s) {
     ThreadPool pool(s.threads);
     BenchOptions o;
@@ -30,13 +37,16 @@ int run_bench(const BenchSettings& s) {
                           : s.dir + "/keybake-bench-" + std::to_string(getpid());
     std::vector<BenchRow> rows;
     bench_blend(pool, o, rows);
+    bench_cuda(o, rows);
     bench_files(pool, o, rows);
+    bench_render(pool, o, rows);
     std::filesystem::remove_all(o.dir);
 
     if (s.json) {
         nlohmann::json j = {{"threads", pool.thread_count()}, {"quick", s.quick}};
         for (const BenchRow& r : rows) {
-            nlohmann::json row = {{"name", r.name}, {"value", r.value}, {"unit", r.unit}};
+            nlohmann::json row = {{"name", r.name}};
+            if (!r.unit.empty()) row.update({{"value", r.value}, {"unit", r.unit}});
             if (r.limit > 0) {
                 row["limit"] = r.limit;
                 row["limit_name"] = r.limit_name;
@@ -49,18 +59,21 @@ int run_bench(const BenchSettings& s) {
         std::printf("%s\n", j.dump().c_str());
         return 0;
     }
-    std::printf("%-38s %12s   %-26s %6s %7s  %s\n", "what", "keybake", "limit (same run)", "ratio",
+    std::printf("%-40s %15s   %-30s %6s %7s  %s\n", "what", "keybake", "limit (same run)", "ratio",
                 "target", "note");
     for (const BenchRow& r : rows) {
         char value[32], limit[48] = "", ratio[16] = "", target[16] = "";
-        std::snprintf(value, sizeof value, "%.3g %s", r.value, r.unit.c_str());
+        if (r.unit.empty())
+            std::snprintf(value, sizeof value, "-");
+        else
+            std::snprintf(value, sizeof value, "%s %s", number(r.value).c_str(), r.unit.c_str());
         if (r.limit > 0) {
-            std::snprintf(limit, sizeof limit, "%s %.3g %s", r.limit_name.c_str(), r.limit,
-                          r.unit.c_str());
+            std::snprintf(limit, sizeof limit, "%s %s %s", r.limit_name.c_str(),
+                          number(r.limit).c_str(), r.unit.c_str());
             std::snprintf(ratio, sizeof ratio, "%.2f", r.ratio());
         }
         if (r.target > 0) std::snprintf(target, sizeof target, ">= %.1f", r.target);
-        std::printf("%-38s %12s   %-26s %6s %7s  %s\n", r.name.c_str(), value, limit, ratio, target,
+        std::printf("%-40s %15s   %-30s %6s %7s  %s\n", r.name.c_str(), value, limit, ratio, target,
                     r.note.c_str());
     }
     return 0;
@@ -71,7 +84,8 @@ int run_bench(const BenchSettings& s) {
 Command add_bench_command(CLI::App& app) {
     auto s = std::make_shared<BenchSettings>();
     CLI::App* cmd = app.add_subcommand(
-        "bench", "Measure this machine: keybake's speed against its memory and disk limits");
+        "bench",
+        "Measure this machine: keybake's speed against its memory, disk and OpenGL limits");
     cmd->add_flag("--quick", s->quick, "A shorter run (under 20 s)");
     cmd->add_flag("--json", s->json, "Print the results as one JSON object");
     cmd->add_option("--threads", s->threads, "CPU threads (default: every core)");

@@ -1,8 +1,6 @@
 // keybake render: inputs -> pose set -> timeline -> backend -> the renderer plugin -> PNG/GIF.
 // The renderer (OSMesa + OpenImageIO, hundreds of shared libraries) lives in keybake-render.so
 // beside the binary and is loaded only here, so bake and info stay small and fast.
-#include <dlfcn.h>
-#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -14,6 +12,7 @@
 
 #include "cli/command.h"
 #include "cli/progress.h"
+#include "cli/render_plugin.h"
 #include "core/bake.h"
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -88,40 +87,6 @@ void parse_cell(const std::string& text, ContactSheetSettings& s) {
         throw InputError("--sheet-cell " + text + ": expected WxH, 16 to 4096 each, e.g. 240x320");
 }
 
-// The renderer plugin: keybake-render.so beside the binary (a build tree), or in
-// ../lib/keybake/ (an install). Loaded once, never unloaded (its threads and LLVM stay).
-RenderEntry load_renderer() {
-    std::error_code ec;
-    std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    std::vector<std::filesystem::path> places;
-    if (!ec) {
-        places.push_back(exe.parent_path() / "keybake-render.so");
-        places.push_back(exe.parent_path().parent_path() / "lib" / "keybake" / "keybake-render.so");
-    }
-    std::string tried;
-    for (const auto& path : places) {
-        if (!std::filesystem::exists(path)) {
-            tried += (tried.empty() ? "" : ", ") + path.string();
-            continue;
-        }
-        void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-        if (!handle)
-            throw UnavailableError("keybake render: cannot load the renderer " + path.string() +
-                                   ": " + dlerror() +
-                                   " (it needs OSMesa and OpenImageIO: libosmesa6, "
-                                   "libopenimageio2.4)");
-        auto entry = reinterpret_cast<RenderEntry>(dlsym(handle, kRenderEntryName));
-        if (!entry)
-            throw UnavailableError("keybake render: " + path.string() +
-                                   " is not keybake's renderer plugin");
-        return entry;
-    }
-    throw UnavailableError(
-        "keybake render: the renderer plugin keybake-render.so is not "
-        "installed (looked for " +
-        tried + ")");
-}
-
 RenderJob::Output output_kind(const std::string& output, FramePattern& pattern) {
     if (output.empty()) return RenderJob::Output::none;
     std::string ext = lower_extension(output);
@@ -138,11 +103,6 @@ RenderJob::Output output_kind(const std::string& output, FramePattern& pattern) 
 
 int run_render(const RenderSettings& s) {
     auto start = std::chrono::steady_clock::now();
-    // llvmpipe allocates and frees big blocks every frame: trimming the heap each time makes
-    // it several times slower (measured), so keep freed memory and skip mmap for buffers.
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    mallopt(M_TOP_PAD, 64 << 20);
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
     install_stop_handlers();
 
     // Everything that can be checked before reading the poses is checked first.
@@ -197,7 +157,8 @@ int run_render(const RenderSettings& s) {
     job.sheet.columns = s.sheet_columns;
     job.png = PngSettings{s.png_compression, png_filter_flags(s.png_filter)};
     job.encode_threads = s.encode_threads;
-    RenderEntry render = load_renderer();  // a missing renderer fails fast (exit 3)
+    auto render = reinterpret_cast<RenderEntry>(
+        render_plugin_symbol(kRenderEntryName));  // a missing renderer fails fast (exit 3)
 
     ThreadPool pool(s.threads);
     std::vector<std::string> paths = expand_inputs(s.inputs);

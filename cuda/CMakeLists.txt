@@ -40,7 +40,7 @@ message(STATUS "keybake: CUDA backend on (nvcc ${CMAKE_CUDA_COMPILER_VERSION}, "
                "architectures ${KEYBAKE_CUDA_ARCHITECTURES})")
 
 add_library(keybake_cuda STATIC blend_kernel.cu normals_kernel.cu cuda_device.cpp
-                                cuda_backend.cpp)
+                                cuda_backend.cpp blend_timing.cpp)
 target_link_libraries(keybake_cuda PUBLIC keybake_lib CUDA::cudart_static)
 set_target_properties(keybake_cuda PROPERTIES
   CUDA_ARCHITECTURES "${KEYBAKE_CUDA_ARCHITECTURES}"

@@ -15,6 +15,7 @@
 
 #include "core/schemes.h"
 #include "core/timeline.h"
+#include "cuda/blend_timing.h"
 #include "cuda/cuda_backend.h"
 #include "cuda/kernels.h"
 
@@ -35,63 +36,11 @@ void check(cudaError_t e, const char* what) {
                                  cudaGetErrorString(e) + ")");
 }
 
-// Median milliseconds of `runs` timed calls of `work` on `stream`, after 10 untimed ones.
-template <class Work>
-double median_ms(int runs, cudaStream_t stream, Work&& work) {
-    cudaEvent_t start, stop;
-    check(cudaEventCreate(&start), "cudaEventCreate");
-    check(cudaEventCreate(&stop), "cudaEventCreate");
-    for (int i = 0; i < 10; ++i) check(work(), "warm-up");
-    check(cudaStreamSynchronize(stream), "cudaStreamSynchronize");
-    std::vector<float> ms(runs);
-    for (int i = 0; i < runs; ++i) {
-        check(cudaEventRecord(start, stream), "cudaEventRecord");
-        check(work(), "timed run");
-        check(cudaEventRecord(stop, stream), "cudaEventRecord");
-        check(cudaEventSynchronize(stop), "cudaEventSynchronize");
-        check(cudaEventElapsedTime(&ms[i], start, stop), "cudaEventElapsedTime");
-    }
-    cudaEventDestroy(start);
-    cudaEventDestroy(stop);
-    std::nth_element(ms.begin(), ms.begin() + runs / 2, ms.end());
-    return ms[runs / 2];
-}
-
 void time_kernel(size_t m, int runs, int block) {
-    const size_t bytes = m * 3 * sizeof(float);  // one #V by 3 array
-    std::vector<float*> buffers(4);
-    for (float*& b : buffers) {
-        check(cudaMalloc(reinterpret_cast<void**>(&b), bytes), "cudaMalloc");
-        check(cudaMemset(b, 0x3c, bytes), "cudaMemset");
-    }
-    char *src = nullptr, *dst = nullptr;
-    check(cudaMalloc(reinterpret_cast<void**>(&src), 2 * bytes), "cudaMalloc");
-    check(cudaMalloc(reinterpret_cast<void**>(&dst), 2 * bytes), "cudaMalloc");
-    check(cudaMemset(src, 0x3c, 2 * bytes), "cudaMemset");
-    cudaStream_t stream;
-    check(cudaStreamCreate(&stream), "cudaStreamCreate");
-
-    kb::cuda::FixedKeys keys = {};
-    keys.count = 3;
-    for (int k = 0; k < 3; ++k) keys.keys[k] = buffers[k];
-    keys.weights[0] = 0.25f, keys.weights[1] = 0.5f, keys.weights[2] = 0.25f;
-    // One launch over all m vertices: grid = ceil(m / block), the paper's rule.
-    double kernel = median_ms(runs, stream, [&] {
-        return kb::cuda::launch_blend_fixed(keys, 3, 0, m, buffers[3], block, stream);
-    });
-    // 2 x bytes copied = 2 x bytes read + 2 x bytes written: the kernel's 3 reads + 1 write.
-    double copy = median_ms(runs, stream, [&] {
-        return cudaMemcpyAsync(dst, src, 2 * bytes, cudaMemcpyDeviceToDevice, stream);
-    });
-    double traffic = 4.0 * double(bytes);
-    double kernel_gbs = traffic / (kernel * 1e-3) / 1e9, copy_gbs = traffic / (copy * 1e-3) / 1e9;
-    std::printf("%10zu %12.2f %12.1f %12.2f %12.1f %8.2f%s\n", m, kernel * 1e3, kernel_gbs,
-                copy * 1e3, copy_gbs, kernel_gbs / copy_gbs,
+    kb::CudaBlendTiming t = kb::time_cuda_blend(m, runs, block);
+    std::printf("%10zu %12.2f %12.1f %12.2f %12.1f %8.2f%s\n", m, t.kernel_ms * 1e3, t.kernel_gbs(),
+                t.copy_ms * 1e3, t.copy_gbs(), t.kernel_gbs() / t.copy_gbs(),
                 m < 1000000 ? "   (m < 1M: caches, not the target)" : "");
-    cudaStreamDestroy(stream);
-    for (float* b : buffers) cudaFree(b);
-    cudaFree(src);
-    cudaFree(dst);
 }
 
 // A bake of 11 keyframes through the backend: keyframe bytes must not grow with frames.

@@ -57,7 +57,7 @@ message(STATUS "keybake render: OSMesa + OpenImageIO ${OpenImageIO_VERSION}")
 # It names no core library: the plugin links its own PIC copy of core (below), the tests and
 # the benchmark link keybake_lib.
 file(GLOB KB_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER KB_RENDER_SOURCES EXCLUDE REGEX "/render_(bench|plugin)\\.cpp$")
+list(FILTER KB_RENDER_SOURCES EXCLUDE REGEX "/render_plugin\\.cpp$")
 add_library(keybake_render STATIC ${KB_RENDER_SOURCES})
 set_target_properties(keybake_render PROPERTIES POSITION_INDEPENDENT_CODE ON
                                                 CXX_VISIBILITY_PRESET hidden)
@@ -80,19 +80,18 @@ set_target_properties(keybake-render PROPERTIES PREFIX "" SUFFIX ".so"
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 target_compile_options(keybake-render PRIVATE ${KB_WARNINGS})
 target_link_libraries(keybake-render PRIVATE keybake_render keybake_render_core)
-target_link_options(keybake-render PRIVATE -Wl,--no-undefined)
+# Every symbol resolved at link time, not at dlopen. Not under sanitizers: their runtime is
+# linked into the executable only, and the plugin's instrumentation calls resolve to it.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  target_link_options(keybake-render PRIVATE -Wl,--no-undefined)
+endif()
 install(TARGETS keybake-render LIBRARY DESTINATION lib/keybake)
 
-target_sources(keybake PRIVATE ${CMAKE_SOURCE_DIR}/cli/render_command.cpp)
+target_sources(keybake PRIVATE ${CMAKE_SOURCE_DIR}/cli/render_command.cpp
+                               ${CMAKE_SOURCE_DIR}/cli/render_plugin.cpp)
 target_link_libraries(keybake PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(keybake PRIVATE KEYBAKE_HAS_RENDER)
 add_dependencies(keybake keybake-render)
-
-# Frames/s of a bare OSMesa draw-and-read loop next to the full render pipeline (SPEC §10).
-add_executable(keybake-render-bench ${CMAKE_CURRENT_SOURCE_DIR}/render_bench.cpp
-                                    ${CMAKE_SOURCE_DIR}/tests/support/figure.cpp)
-target_compile_options(keybake-render-bench PRIVATE ${KB_WARNINGS})
-target_link_libraries(keybake-render-bench PRIVATE keybake_render keybake_lib)
 
 if(TARGET keybake_tests)
   file(GLOB KB_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/render/*_test.cpp)

@@ -98,11 +98,12 @@ Mat4 multiply(const Mat4& a, const Mat4& b) {
 
 GlScene::GlScene(const GlContext& context, size_t vertex_count,
                  const std::vector<uint32_t>& triangles, const std::vector<uint32_t>& edges,
-                 int width, int height, int samples)
+                 int width, int height, int samples, size_t culled_triangles)
     : width_(width),
       height_(height),
       vertex_count_(vertex_count),
       triangle_indices_(triangles.size()),
+      culled_indices_(std::min(3 * culled_triangles, triangles.size())),
       edge_indices_(edges.size()) {
     if (width > context.max_size() || height > context.max_size())
         throw InputError("--width/--height " + std::to_string(width) + "x" +
@@ -247,7 +248,15 @@ void GlScene::draw(const float* positions, const float* normals, const float* co
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(1.0f, 1.0f);
     }
-    glDrawElements(GL_TRIANGLES, GLsizei(triangle_indices_), GL_UNSIGNED_INT, nullptr);
+    if (culled_indices_ > 0) {
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+        glDrawElements(GL_TRIANGLES, GLsizei(culled_indices_), GL_UNSIGNED_INT, nullptr);
+        glDisable(GL_CULL_FACE);
+    }
+    if (triangle_indices_ > culled_indices_)
+        glDrawElements(GL_TRIANGLES, GLsizei(triangle_indices_ - culled_indices_), GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(culled_indices_ * sizeof(uint32_t)));
     if (style.wireframe) {
         glDisable(GL_POLYGON_OFFSET_FILL);
         glUniform1i(u_mode_, 1);

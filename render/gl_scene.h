@@ -25,9 +25,12 @@ struct DrawStyle {
 class GlScene {
 public:
     // triangles: 3 indices each; edges: 2 indices each (the polygon outlines, for the
-    // wireframe). samples: multisample count (1: none), clamped to what GL offers.
+    // wireframe). samples: multisample count (1: none), clamped to what GL offers. The
+    // first `culled_triangles` triangles are drawn with back faces culled (the closed parts
+    // of RenderMesh), the rest two-sided.
     GlScene(const GlContext& context, size_t vertex_count, const std::vector<uint32_t>& triangles,
-            const std::vector<uint32_t>& edges, int width, int height, int samples);
+            const std::vector<uint32_t>& edges, int width, int height, int samples,
+            size_t culled_triangles = 0);
     ~GlScene();
     GlScene(const GlScene&) = delete;
     GlScene& operator=(const GlScene&) = delete;
@@ -46,7 +49,7 @@ private:
     unsigned program_ = 0, vao_ = 0, buffers_[5] = {};  // positions normals colors tris edges
     unsigned fbo_ = 0, resolve_fbo_ = 0, renderbuffers_[3] = {};
     int width_, height_, samples_ = 1;
-    size_t vertex_count_, triangle_indices_, edge_indices_;
+    size_t vertex_count_, triangle_indices_, culled_indices_, edge_indices_;
     int u_mvp_ = -1, u_view_ = -1, u_flat_ = -1, u_mode_ = -1, u_up_ = -1, u_wire_ = -1;
 };
 

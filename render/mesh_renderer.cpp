@@ -8,13 +8,82 @@
 
 namespace kb {
 
-RenderMesh prepare_render_mesh(const PoseSet& poses) {
+RenderMesh prepare_render_mesh(const PoseSet& poses, bool cull) {
     RenderMesh m;
     m.vertex_count = poses.vertex_count();
     m.triangles = triangulate(poses.positions[0].data(), m.vertex_count, poses.face_offsets,
                               poses.face_indices);
     m.edges = polygon_edges(poses.face_offsets, poses.face_indices);
+    if (!cull || m.triangles.empty()) return m;
+    // Closed parts first, each group in its original order.
+    std::vector<bool> closed =
+        closed_outward_triangles(poses.positions[0].data(), m.vertex_count, m.triangles);
+    std::vector<uint32_t> sorted;
+    sorted.reserve(m.triangles.size());
+    for (int pass = 0; pass < 2; ++pass)
+        for (size_t t = 0; t < closed.size(); ++t)
+            if (closed[t] == (pass == 0))
+                sorted.insert(sorted.end(), &m.triangles[3 * t], &m.triangles[3 * t] + 3);
+    m.closed_triangles = size_t(std::count(closed.begin(), closed.end(), true));
+    m.triangles = std::move(sorted);
     return m;
+}
+
+namespace {
+
+uint32_t find_root(std::vector<uint32_t>& parent, uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+}
+
+}  // namespace
+
+std::vector<bool> closed_outward_triangles(const float* positions, size_t vertex_count,
+                                           const std::vector<uint32_t>& triangles) {
+    const size_t n = triangles.size() / 3;
+    // Every directed edge, sorted: (a, b) must occur once and (b, a) once.
+    std::vector<uint64_t> edges(3 * n);
+    for (size_t t = 0; t < n; ++t)
+        for (int c = 0; c < 3; ++c)
+            edges[3 * t + c] =
+                uint64_t(triangles[3 * t + c]) << 32 | triangles[3 * t + (c + 1) % 3];
+    std::sort(edges.begin(), edges.end());
+    auto count = [&](uint64_t e) {
+        auto range = std::equal_range(edges.begin(), edges.end(), e);
+        return range.second - range.first;
+    };
+    // Parts: vertices joined by triangle edges.
+    std::vector<uint32_t> parent(vertex_count);
+    for (size_t v = 0; v < vertex_count; ++v) parent[v] = uint32_t(v);
+    for (size_t t = 0; t < n; ++t)
+        for (int c = 1; c < 3; ++c) {
+            uint32_t a = find_root(parent, triangles[3 * t]);
+            uint32_t b = find_root(parent, triangles[3 * t + c]);
+            if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+    std::vector<double> volume(vertex_count, 0.0);  // per part root: 6 x signed volume
+    std::vector<bool> open(vertex_count, false);    // per part root
+    for (size_t t = 0; t < n; ++t) {
+        const uint32_t* tri = &triangles[3 * t];
+        uint32_t root = find_root(parent, tri[0]);
+        bool bad = tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0];
+        for (int c = 0; c < 3 && !bad; ++c) {
+            uint32_t a = tri[c], b = tri[(c + 1) % 3];
+            bad = count(uint64_t(a) << 32 | b) != 1 || count(uint64_t(b) << 32 | a) != 1;
+        }
+        if (bad) open[root] = true;
+        const float *p = positions + 3 * size_t(tri[0]), *q = positions + 3 * size_t(tri[1]),
+                    *r = positions + 3 * size_t(tri[2]);
+        volume[root] += double(p[0]) * (double(q[1]) * r[2] - double(q[2]) * r[1]) +
+                        double(p[1]) * (double(q[2]) * r[0] - double(q[0]) * r[2]) +
+                        double(p[2]) * (double(q[0]) * r[1] - double(q[1]) * r[0]);
+    }
+    std::vector<bool> closed(n);
+    for (size_t t = 0; t < n; ++t) {
+        uint32_t root = find_root(parent, triangles[3 * t]);
+        closed[t] = !open[root] && volume[root] > 0;
+    }
+    return closed;
 }
 
 std::vector<uint32_t> polygon_edges(const std::vector<uint32_t>& face_offsets,
@@ -44,8 +113,9 @@ std::vector<uint32_t> polygon_edges(const std::vector<uint32_t>& face_offsets,
 MeshRenderer::MeshRenderer(GlThread& gl, const RenderMesh& mesh, int width, int height, int samples)
     : gl_(gl), mesh_(mesh), normals_(3 * mesh.vertex_count), width_(width), height_(height) {
     gl_.run([&] {
-        scene_ = std::make_unique<GlScene>(gl_.context(), mesh_.vertex_count, mesh_.triangles,
-                                           mesh_.edges, width, height, samples);
+        scene_ =
+            std::make_unique<GlScene>(gl_.context(), mesh_.vertex_count, mesh_.triangles,
+                                      mesh_.edges, width, height, samples, mesh_.closed_triangles);
         samples_ = scene_->samples();
     });
 }

@@ -21,8 +21,22 @@ struct RenderMesh {
     size_t vertex_count = 0;
     std::vector<uint32_t> triangles;  // 3 per triangle
     std::vector<uint32_t> edges;      // 2 per edge
+    // The first `closed_triangles` triangles make up the closed, outward-wound parts of the
+    // mesh (see closed_outward_triangles): their back faces are never seen from outside, so
+    // they are drawn with back faces culled, which llvmpipe rasterises in ~60 % of the time
+    // for the same image. The rest (open or inside-out parts) are drawn two-sided.
+    size_t closed_triangles = 0;
 };
-RenderMesh prepare_render_mesh(const PoseSet& poses);
+// cull: false draws every triangle two-sided (closed_triangles = 0).
+RenderMesh prepare_render_mesh(const PoseSet& poses, bool cull = true);
+
+// Marks the triangles (3 indices each) of the vertex-connected parts that are closed and
+// wound counter-clockwise seen from outside: every directed edge of the part appears once
+// and its reverse once (a closed, consistently oriented, edge-manifold surface), no triangle
+// repeats a corner, and its signed volume at `positions` is positive. From outside such a
+// surface only front faces are ever visible.
+std::vector<bool> closed_outward_triangles(const float* positions, size_t vertex_count,
+                                           const std::vector<uint32_t>& triangles);
 
 // The distinct undirected edges of CSR polygons (consecutive corners, closing edge
 // included), each as (smaller, larger) index, sorted. Edges of repeated corners are dropped.

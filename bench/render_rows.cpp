@@ -1,0 +1,98 @@
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+#include "bench/bench.h"
+
+#ifdef KEYBAKE_HAS_RENDER
+#include "cli/render_plugin.h"
+#include "core/backend.h"
+#include "core/thread_pool.h"
+#include "render/render_bench.h"
+#include "tests/support/figure.h"
+#endif
+
+namespace kb {
+
+void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows) {
+    BenchRow none;
+    none.name = "render 1280x720";
+#ifndef KEYBAKE_HAS_RENDER
+    (void)pool;
+    (void)options;
+    none.note = "skipped: this keybake was built without the renderer";
+    rows.push_back(none);
+#else
+    RenderBenchEntry run = nullptr;
+    try {
+        run = reinterpret_cast<RenderBenchEntry>(render_plugin_symbol(kRenderBenchEntryName));
+    } catch (const std::exception& e) {
+        none.note = std::string("skipped: ") + e.what();
+        rows.push_back(none);
+        return;
+    }
+    struct Size {
+        size_t vertices;
+        int frames;
+        const char* name;
+    };
+    const Size sizes[] = {{20000, options.quick ? 20 : 60, "40k"},
+                          {200000, options.quick ? 8 : 20, "400k"}};
+    for (const Size& size : sizes) {
+        test::FigureOptions fo;
+        fo.target_vertices = size.vertices;
+        std::vector<Mesh> meshes = test::make_figure_poses(fo);
+        PoseSet poses;
+        for (size_t k = 0; k < meshes.size(); ++k) {
+            char name[32];
+            std::snprintf(name, sizeof name, "pose_%zu", k);
+            add_pose(poses, std::move(meshes[k]), name);
+        }
+        auto backend = make_cpu_backend(poses, pool);
+        RenderBenchJob job;
+        job.poses = &poses;
+        job.backend = backend.get();
+        job.frames = size.frames;
+        job.dir = options.dir + "/render";
+        RenderBenchResult r;
+        try {
+            run(render_bench_abi(), job, r);
+        } catch (const std::exception& e) {
+            none.note = std::string("failed: ") + e.what();
+            rows.push_back(none);
+            return;
+        }
+        BenchRow row;
+        row.name = std::string("render ") + size.name + " triangles 1280x720 + PNG";
+        row.value = r.pipeline_fps;
+        row.unit = "frames/s";
+        row.limit = r.bare_fps;
+        row.limit_name = "bare OSMesa loop";
+        row.target = 0.5;  // within 2x of the bare loop
+        char note[160];
+        std::snprintf(note, sizeof note, "%zu triangles, %d samples, %d frames%s", r.triangles,
+                      r.samples, job.frames,
+                      size.vertices == 20000 ? "; target >= 30 frames/s here" : "");
+        row.note = note;
+        rows.push_back(row);
+
+        if (size.vertices == 20000) {
+            BenchRow png;
+            png.name = "PNG encode 1280x720 RGB";
+            png.value = double(r.pixel_bytes) / r.png_seconds * 1e-6;
+            png.unit = "MB/s";
+            std::snprintf(note, sizeof note,
+                          "level %d: %.1f ms, %zu kB; OIIO default: %.1f ms, %zu kB",
+                          job.png.compression, r.png_seconds * 1e3, r.png_bytes / 1000,
+                          r.png_default_seconds * 1e3, r.png_default_bytes / 1000);
+            png.note = note;
+            rows.push_back(png);
+        }
+    }
+#endif
+}
+
+}  // namespace kb

@@ -1,0 +1,95 @@
+#include "cuda/blend_timing.h"
+
+#include <cuda_runtime_api.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cuda/kernels.h"
+
+namespace kb {
+
+namespace {
+
+void check(cudaError_t e, const char* what) {
+    if (e != cudaSuccess)
+        throw std::runtime_error(std::string(what) + " failed (" + cudaGetErrorName(e) + ": " +
+                                 cudaGetErrorString(e) + ")");
+}
+
+// Median milliseconds of `runs` timed calls of `work` on `stream`, after 10 untimed ones.
+template <class Work>
+double median_ms(int runs, cudaStream_t stream, Work&& work) {
+    cudaEvent_t start, stop;
+    check(cudaEventCreate(&start), "cudaEventCreate");
+    check(cudaEventCreate(&stop), "cudaEventCreate");
+    for (int i = 0; i < 10; ++i) check(work(), "warm-up");
+    check(cudaStreamSynchronize(stream), "cudaStreamSynchronize");
+    std::vector<float> ms(size_t(std::max(runs, 1)));
+    for (float& t : ms) {
+        check(cudaEventRecord(start, stream), "cudaEventRecord");
+        check(work(), "timed run");
+        check(cudaEventRecord(stop, stream), "cudaEventRecord");
+        check(cudaEventSynchronize(stop), "cudaEventSynchronize");
+        check(cudaEventElapsedTime(&t, start, stop), "cudaEventElapsedTime");
+    }
+    cudaEventDestroy(start);
+    cudaEventDestroy(stop);
+    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+    return ms[ms.size() / 2];
+}
+
+// Device buffers freed on every path out.
+struct DeviceBuffers {
+    std::vector<void*> pointers;
+    ~DeviceBuffers() {
+        for (void* p : pointers) cudaFree(p);
+    }
+    template <typename T>
+    T* make(size_t bytes) {
+        void* p = nullptr;
+        check(cudaMalloc(&p, bytes), "cudaMalloc");
+        pointers.push_back(p);
+        check(cudaMemset(p, 0x3c, bytes), "cudaMemset");
+        return static_cast<T*>(p);
+    }
+};
+
+}  // namespace
+
+CudaBlendTiming time_cuda_blend(size_t m, int runs, int block) {
+    const size_t bytes = m * 3 * sizeof(float);  // one #V by 3 array
+    DeviceBuffers memory;
+    float* arrays[4];
+    for (float*& a : arrays) a = memory.make<float>(bytes);
+    char* src = memory.make<char>(2 * bytes);
+    char* dst = memory.make<char>(2 * bytes);
+    cudaStream_t stream;
+    check(cudaStreamCreate(&stream), "cudaStreamCreate");
+
+    cuda::FixedKeys keys = {};
+    keys.count = 3;
+    for (int k = 0; k < 3; ++k) keys.keys[k] = arrays[k];
+    keys.weights[0] = 0.25f, keys.weights[1] = 0.5f, keys.weights[2] = 0.25f;
+    CudaBlendTiming t;
+    try {
+        // One launch over all m vertices: grid = ceil(m / block), the paper's rule.
+        t.kernel_ms = median_ms(runs, stream, [&] {
+            return cuda::launch_blend_fixed(keys, 3, 0, m, arrays[3], block, stream);
+        });
+        // 2 x bytes copied = 2 x bytes read + 2 x bytes written: the kernel's 3 reads + 1 write.
+        t.copy_ms = median_ms(runs, stream, [&] {
+            return cudaMemcpyAsync(dst, src, 2 * bytes, cudaMemcpyDeviceToDevice, stream);
+        });
+    } catch (...) {
+        cudaStreamDestroy(stream);
+        throw;
+    }
+    cudaStreamDestroy(stream);
+    t.traffic_bytes = 4.0 * double(bytes);
+    return t;
+}
+
+}  // namespace kb
