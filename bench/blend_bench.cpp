@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bench/bench.h"
+#include "bench/timing.h"
 #include "core/backend.h"
 #include "core/thread_pool.h"
 
@@ -13,26 +14,8 @@ namespace kb {
 
 namespace {
 
-// Built with snprintf: GCC 12 warns falsely (-Wrestrict) on "k" + std::to_string(k).
-std::string key_name(int k) {
-    char name[16];
-    std::snprintf(name, sizeof name, "k%d", k);
-    return name;
-}
-
-using clock_type = std::chrono::steady_clock;
-
-// Best of `reps` runs of fn, in seconds (the least disturbed run on a shared machine).
-template <typename F>
-double best_seconds(int reps, F&& fn) {
-    double best = 1e30;
-    for (int r = 0; r < reps; ++r) {
-        auto start = clock_type::now();
-        fn();
-        best = std::min(best, std::chrono::duration<double>(clock_type::now() - start).count());
-    }
-    return best;
-}
+using bench::best_seconds;
+using bench::key_name;
 
 // STREAM triad a = b + s c over n floats, split like the blend.
 void triad(ThreadPool& pool, float* a, const float* b, const float* c, size_t n) {

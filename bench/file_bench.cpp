@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench/bench.h"
+#include "bench/timing.h"
 #include "core/bake.h"
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -20,18 +21,9 @@ namespace kb {
 
 namespace {
 
-// Built with snprintf: GCC 12 warns falsely (-Wrestrict) on "k" + std::to_string(k).
-std::string key_name(int k) {
-    char name[16];
-    std::snprintf(name, sizeof name, "k%d", k);
-    return name;
-}
-
-using clock_type = std::chrono::steady_clock;
-
-double since(clock_type::time_point start) {
-    return std::chrono::duration<double>(clock_type::now() - start).count();
-}
+using bench::key_name;
+using clock_type = bench::Clock;
+using bench::seconds_since;
 
 // A w x w grid of quads bent into a wave that moves with k: ~w^2 vertices.
 Mesh wave_grid(size_t w, int k) {
@@ -71,7 +63,7 @@ double sequential_write_seconds(const std::string& path, size_t bytes) {
     }
     fdatasync(fd);
     ::close(fd);
-    double t = since(start);
+    double t = seconds_since(start);
     std::filesystem::remove(path);
     return t;
 }
@@ -96,7 +88,7 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
             false);
         auto start = clock_type::now();
         bake(BakeContext{poses, tl, Scheme::bezier2, range}, *backend, *sink);
-        double t_ply = since(start);
+        double t_ply = seconds_since(start);
         size_t bytes = 0;
         for (const auto& f : sink->outputs()) bytes += fs::file_size(f);
         double t_seq = sequential_write_seconds((fs::path(dir) / "sequential.bin").string(), bytes);
@@ -137,7 +129,7 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         GltfOptions o;
         auto sink = make_gltf_writer((fs::path(dir) / "anim.glb").string(), o, nullptr);
         bake(BakeContext{poses, tl, Scheme::bezier2, {0, tl.frame_count()}}, *backend, *sink);
-        double t = since(start);
+        double t = seconds_since(start);
         BenchRow row;
         row.name = "glTF bake, 11 poses x 200k vertices";
         row.value = t;

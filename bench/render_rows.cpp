@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bench/bench.h"
+#include "bench/timing.h"
 
 #ifdef KEYBAKE_HAS_RENDER
 #include "cli/render_plugin.h"
@@ -47,9 +48,7 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
         std::vector<Mesh> meshes = test::make_figure_poses(fo);
         PoseSet poses;
         for (size_t k = 0; k < meshes.size(); ++k) {
-            char name[32];
-            std::snprintf(name, sizeof name, "pose_%zu", k);
-            add_pose(poses, std::move(meshes[k]), name);
+            add_pose(poses, std::move(meshes[k]), bench::key_name(int(k)));
         }
         auto backend = make_cpu_backend(poses, pool);
         RenderBenchJob job;

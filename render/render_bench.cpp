@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "bench/timing.h"
 #include "core/bake.h"
 #include "core/normals.h"
 #include "core/timeline.h"
@@ -17,20 +18,8 @@ namespace kb {
 
 namespace {
 
-double since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-template <typename F>
-double best_seconds(int reps, F&& fn) {
-    double best = 1e30;
-    for (int r = 0; r < reps; ++r) {
-        auto t = std::chrono::steady_clock::now();
-        fn();
-        best = std::min(best, since(t));
-    }
-    return best;
-}
+using bench::best_seconds;
+using bench::seconds_since;
 
 }  // namespace
 
@@ -76,7 +65,7 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
         for (int64_t f = 0; f < 3; ++f) draw(f);  // warm up: shaders compiled, buffers made
         auto t = std::chrono::steady_clock::now();
         for (int64_t f = 0; f < range.count(); ++f) draw(f);
-        result.bare_fps = double(range.count()) / since(t);
+        result.bare_fps = double(range.count()) / seconds_since(t);
     }
 
     // 2. PNG encoding of that frame alone, at the job's setting and at OIIO's default.
@@ -103,7 +92,7 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
         RenderSink sink(renderer, framing, view, style, *writer);
         auto t = std::chrono::steady_clock::now();
         bake(BakeContext{poses, timeline, Scheme::bezier2, range}, *job.backend, sink);
-        result.pipeline_fps = double(range.count()) / since(t);
+        result.pipeline_fps = double(range.count()) / seconds_since(t);
         result.render_seconds = sink.render_seconds();
         result.encode_seconds = writer->encode_seconds();
     }

@@ -2,6 +2,7 @@
 // and copy-back pipeline at awkward sizes, keyframe residency, and the device probe.
 // Tests that need a GPU skip where none is usable (KEYBAKE_REQUIRE_GPU=1: they fail).
 #include "cuda/cuda_backend.h"
+#include "tests/cuda/need_gpu.h"
 
 #include <gtest/gtest.h>
 
@@ -16,20 +17,6 @@
 
 namespace kb {
 namespace {
-
-bool require_gpu() {
-    const char* v = std::getenv("KEYBAKE_REQUIRE_GPU");
-    return v && *v && std::string(v) != "0";
-}
-
-#define KB_NEED_GPU()                                                            \
-    do {                                                                         \
-        CudaDeviceStatus gpu_ = probe_cuda_device();                             \
-        if (!gpu_.usable) {                                                      \
-            if (require_gpu()) FAIL() << "KEYBAKE_REQUIRE_GPU: " << gpu_.reason; \
-            GTEST_SKIP() << "no usable CUDA device: " << gpu_.reason;            \
-        }                                                                        \
-    } while (0)
 
 PoseSet figure_poses(int keyframes, size_t vertices) {
     test::FigureOptions o;

@@ -10,24 +10,11 @@
 #include "core/timeline.h"
 #include "core/triangulate.h"
 #include "cuda/cuda_backend.h"
+#include "tests/cuda/need_gpu.h"
 #include "tests/support/figure.h"
 
 namespace kb {
 namespace {
-
-bool require_gpu() {
-    const char* v = std::getenv("KEYBAKE_REQUIRE_GPU");
-    return v && *v && std::string(v) != "0";
-}
-
-#define KB_NEED_GPU()                                                            \
-    do {                                                                         \
-        CudaDeviceStatus gpu_ = probe_cuda_device();                             \
-        if (!gpu_.usable) {                                                      \
-            if (require_gpu()) FAIL() << "KEYBAKE_REQUIRE_GPU: " << gpu_.reason; \
-            GTEST_SKIP() << "no usable CUDA device: " << gpu_.reason;            \
-        }                                                                        \
-    } while (0)
 
 TEST(CudaNormalsGpu, EqualTheCpuNormalsOfEveryFrame) {
     KB_NEED_GPU();

@@ -13,7 +13,7 @@
 #include "tests/support/figure.h"
 #include "tests/support/fixtures.h"
 #ifdef KEYBAKE_HAS_CUDA
-#include "cuda/cuda_backend.h"
+#include "tests/cuda/need_gpu.h"
 #endif
 
 namespace kb {
@@ -114,22 +114,6 @@ TEST(DeviceCli, VersionListsTheBackendsBuiltIn) {
 }
 
 #ifdef KEYBAKE_HAS_CUDA
-
-bool require_gpu() {
-    const char* v = std::getenv("KEYBAKE_REQUIRE_GPU");
-    return v && *v && std::string(v) != "0";
-}
-
-// GPU tests are skipped (ctest shows them as skipped) where no device is usable, and fail
-// instead under KEYBAKE_REQUIRE_GPU=1 (scripts/gpu-check.sh).
-#define KB_NEED_GPU()                                                            \
-    do {                                                                         \
-        CudaDeviceStatus gpu_ = probe_cuda_device();                             \
-        if (!gpu_.usable) {                                                      \
-            if (require_gpu()) FAIL() << "KEYBAKE_REQUIRE_GPU: " << gpu_.reason; \
-            GTEST_SKIP() << "no usable CUDA device: " << gpu_.reason;            \
-        }                                                                        \
-    } while (0)
 
 // Per-frame PLYs from --device cuda and --device cpu agree within 1e-6 relative (of the
 // value, or of the largest coordinate for values near 0), for every scheme.

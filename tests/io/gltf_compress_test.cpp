@@ -21,6 +21,7 @@
 #include "core/timeline.h"
 #include "core/triangulate.h"
 #include "io/gltf_writer.h"
+#include "tests/io/gltf_reference.h"
 #include "tests/support/figure.h"
 #include "tests/support/fixtures.h"
 
@@ -29,22 +30,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-const Scheme kAllSchemes[] = {Scheme::bezier2, Scheme::bezier2_through, Scheme::bezier,
-                              Scheme::linear,  Scheme::catmull_rom,     Scheme::bspline};
-
-PoseSet figure_poses(int keyframes, size_t vertices, bool colors = true, bool z_up = false) {
-    test::FigureOptions o;
-    o.keyframes = keyframes;
-    o.target_vertices = vertices;
-    o.colors = colors;
-    o.z_up = z_up;
-    PoseSet set;
-    std::vector<Mesh> meshes = test::make_figure_poses(o);
-    for (size_t k = 0; k < meshes.size(); ++k)
-        add_pose(set, std::move(meshes[k]), "poses/pose_" + std::to_string(k) + ".ply");
-    return set;
-}
+using test::diagonal;
+using test::figure_poses;
+using test::kAllSchemes;
+using test::max_error;
+using test::reference;
 
 GltfOptions compressed(GltfOptions o = {}) {
     o.compress = true;
@@ -257,28 +247,7 @@ struct Decoded {
     }
 };
 
-// sum_k w_k(t) K_k in double, in glTF's axes; *abs_sum (when set) gets sum_k |w_k(t)|.
-std::vector<double> reference(const PoseSet& poses, Scheme s, const std::vector<double>& times,
-                              double t, bool z_up = false, double* abs_sum = nullptr) {
-    std::vector<double> out(3 * poses.vertex_count(), 0.0);
-    if (abs_sum) *abs_sum = 0;
-    for (const KeyWeight& w : scheme_weights(s, times, t)) {
-        if (abs_sum) *abs_sum += std::fabs(w.weight);
-        for (size_t i = 0; i < out.size(); ++i) out[i] += w.weight * poses.positions[w.key][i];
-    }
-    if (z_up)
-        for (size_t v = 0; v < poses.vertex_count(); ++v) {
-            double y = out[3 * v + 1];
-            out[3 * v + 1] = out[3 * v + 2];
-            out[3 * v + 2] = -y;
-        }
-    return out;
-}
-
-// The diagonal of keyframe 0's box, and the longest side of every keyframe's box.
-double diagonal(const PoseSet& poses) {
-    return mesh_bounds(poses.positions[0].data(), poses.vertex_count()).diagonal();
-}
+// The longest side of every keyframe's box.
 double longest_side(const PoseSet& poses) {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (const auto& key : poses.positions)
@@ -287,12 +256,6 @@ double longest_side(const PoseSet& poses) {
             hi[i % 3] = std::max(hi[i % 3], double(key[i]));
         }
     return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-}
-
-double max_error(const std::vector<double>& a, const std::vector<double>& b) {
-    double e = 0;
-    for (size_t i = 0; i < a.size(); ++i) e = std::max(e, std::fabs(a[i] - b[i]));
-    return e;
 }
 
 // Checks every frame (and, with `between`, 4 times between frames) against the scheme in

@@ -15,6 +15,7 @@
 #include "core/thread_pool.h"
 #include "core/timeline.h"
 #include "core/triangulate.h"
+#include "tests/io/gltf_reference.h"
 #include "tests/support/figure.h"
 #include "tests/support/fixtures.h"
 
@@ -22,26 +23,12 @@ namespace kb {
 namespace {
 
 namespace fs = std::filesystem;
-
-const Scheme kAllSchemes[] = {Scheme::bezier2, Scheme::bezier2_through, Scheme::bezier,
-                              Scheme::linear,  Scheme::catmull_rom,     Scheme::bspline};
-
-std::string pose_name(size_t k) {
-    std::string n = std::to_string(k);
-    return "poses/pose_" + std::string(n.size() < 2 ? 2 - n.size() : 0, '0') + n + ".ply";
-}
-
-PoseSet figure_poses(int keyframes, size_t vertices, bool colors = true, bool z_up = false) {
-    test::FigureOptions o;
-    o.keyframes = keyframes;
-    o.target_vertices = vertices;
-    o.colors = colors;
-    o.z_up = z_up;
-    PoseSet set;
-    std::vector<Mesh> meshes = test::make_figure_poses(o);
-    for (size_t k = 0; k < meshes.size(); ++k) add_pose(set, std::move(meshes[k]), pose_name(k));
-    return set;
-}
+using test::diagonal;
+using test::figure_poses;
+using test::kAllSchemes;
+using test::max_error;
+using test::pose_name;
+using test::reference;
 
 // A w x w grid of quads in the xy plane; pose k lifts the vertices inside a disc
 // (`moving` of them) by k / 10 and leaves every other vertex exactly where it was.
@@ -224,31 +211,6 @@ std::vector<double> evaluate(const tinygltf::Model& model, const std::vector<dou
         for (size_t i = 0; i < out.size(); ++i) out[i] += w[k] * d[i];
     }
     return out;
-}
-
-// sum_k w_k(t) K_k in double, in glTF's axes.
-std::vector<double> reference(const PoseSet& poses, Scheme s, const std::vector<double>& times,
-                              double t, bool z_up = false) {
-    std::vector<double> out(3 * poses.vertex_count(), 0.0);
-    for (const KeyWeight& w : scheme_weights(s, times, t))
-        for (size_t i = 0; i < out.size(); ++i) out[i] += w.weight * poses.positions[w.key][i];
-    if (z_up)
-        for (size_t v = 0; v < poses.vertex_count(); ++v) {
-            double y = out[3 * v + 1];
-            out[3 * v + 1] = out[3 * v + 2];
-            out[3 * v + 2] = -y;
-        }
-    return out;
-}
-
-double diagonal(const PoseSet& poses) {
-    return mesh_bounds(poses.positions[0].data(), poses.vertex_count()).diagonal();
-}
-
-double max_error(const std::vector<double>& a, const std::vector<double>& b) {
-    double e = 0;
-    for (size_t i = 0; i < a.size(); ++i) e = std::max(e, std::fabs(a[i] - b[i]));
-    return e;
 }
 
 std::vector<std::string> files_in(const std::string& dir) {
