@@ -40,7 +40,7 @@ target_compile_definitions(keybake_lib PUBLIC KEYBAKE_VERSION="${PROJECT_VERSION
 
 # The procedural figure (tests/support/figure.h): the shipped sample, the tests and the
 # meshes keybake bench renders.
-add_library(keybake_figure STATIC tests/support/figure.cpp)
+add_library(keybake_figure STATIC tests/support/figure.cpp tests/support/blender_ply.cpp)
 target_compile_options(keybake_figure PRIVATE ${KB_WARNINGS})
 target_link_libraries(keybake_figure PUBLIC keybake_lib)
 

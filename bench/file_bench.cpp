@@ -16,6 +16,8 @@
 #include "io/gltf_writer.h"
 #include "io/inputs.h"
 #include "io/mesh_writers.h"
+#include "tests/support/blender_ply.h"
+#include "tests/support/figure.h"
 
 namespace kb {
 
@@ -107,19 +109,20 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         rows.push_back(row);
     }
 
-    // glTF: 11 poses x 200k vertices from binary PLY files to one .glb, parse included.
+    // glTF: 11 poses of the figure (~200k vertices, colours, normals) from binary PLY files
+    // in Blender's layout to one .glb, parse included: `keybake bake DIR -o anim.glb`.
     {
         std::vector<std::string> paths;
         {
-            PoseSet poses;  // written with the per-frame writer: one frame per keyframe
-            for (int k = 0; k < 11; ++k) add_pose(poses, wave_grid(w, k), key_name(k));
-            Timeline tl = make_timeline(11, 1.0, {}, 10);  // frame f = keyframe f
-            auto backend = make_cpu_backend(poses, pool);
-            auto sink = make_frame_mesh_writer(
-                *parse_frame_pattern((fs::path(dir) / "pose_%02d.ply").string()), MeshFormat::ply,
-                false);
-            bake(BakeContext{poses, tl, Scheme::linear, {0, 11}}, *backend, *sink);
-            paths = sink->outputs();
+            test::FigureOptions fo;
+            fo.target_vertices = 200000;
+            std::vector<Mesh> meshes = test::make_figure_poses(fo);
+            for (size_t k = 0; k < meshes.size(); ++k) {
+                char name[32];
+                std::snprintf(name, sizeof name, "/pose_%02zu.ply", k + 1);
+                paths.push_back(dir + name);
+                test::write_blender_ply(paths.back(), meshes[k]);
+            }
         }
         auto start = clock_type::now();
         std::vector<std::string> warnings;
@@ -134,8 +137,10 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         row.name = "glTF bake, 11 poses x 200k vertices";
         row.value = t;
         row.unit = "s";
-        char note[96];
-        std::snprintf(note, sizeof note, "parse + bake + write, %.1f MB .glb",
+        char note[128];
+        std::snprintf(note, sizeof note,
+                      "figure, %zu vertices + colours; parse + bake + write, %.1f MB .glb",
+                      poses.vertex_count(),
                       double(fs::file_size((fs::path(dir) / "anim.glb").string())) * 1e-6);
         row.note = note;
         rows.push_back(row);
