@@ -359,5 +359,27 @@ TEST(RenderCommand, FramesKeepTheirGlobalNumbers) {
     EXPECT_EQ(j["first_frame"], 3);
 }
 
+TEST(RenderCommand, PeakMemoryDoesNotGrowWithFrameCount) {
+    // 31 and 301 frames of a 20k-vertex character at 320x180: frames are encoded and written
+    // as they come, so the longer run holds no more than the shorter one.
+    static std::string dir = [] {
+        test::FigureOptions o;
+        o.keyframes = 3;
+        o.target_vertices = 20000;
+        return write_poses("render_memory_poses", test::make_figure_poses(o));
+    }();
+    auto run = [&](const char* fps) {
+        std::string out = test::scratch_dir(std::string("render_memory_") + fps);
+        auto r = run_keybake({"render", dir, "-o", out + "/f_%04d.png", "--fps", fps, "--width",
+                              "320", "--height", "180", "-q"});
+        EXPECT_EQ(r.code, 0) << r.err;
+        fs::remove_all(out);
+        return r.max_rss_kib;
+    };
+    long small = run("75"), large = run("750");  // 31 vs 301 frames
+    EXPECT_GT(small, 0);
+    EXPECT_LT(std::abs(large - small), 16 * 1024) << small << " KiB vs " << large << " KiB";
+}
+
 }  // namespace
 }  // namespace kb
