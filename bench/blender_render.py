@@ -3,7 +3,12 @@
 # Used by bench/peers.sh.
 #
 #   blender -b --factory-startup --python bench/blender_render.py -- \
-#       OUT.png POSE.ply [--width 1280] [--height 720] [--up z|y]
+#       OUT.png POSE.ply [POSE2.ply --frames N] [--width 1280] [--height 720] [--up z|y]
+#
+# With a second pose and --frames N, the second pose becomes a shape key whose value goes
+# from 0 to 1 over N frames, and each frame is rendered to OUT_0000.png, OUT_0001.png, ...:
+# an animation, the geometry changing every frame as in `keybake render`. It prints the
+# seconds per frame of frames 2..N (the first one compiles shaders and builds caches).
 #
 # The camera looks at the mesh from the front (-Y for Z-up poses, +Z for Y-up ones), 10
 # degrees above the horizon, 35 degree vertical field of view, framed to the bounding box:
@@ -19,7 +24,7 @@ from mathutils import Euler, Vector
 
 def parse_args():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    opts = {"--width": 1280, "--height": 720, "--up": "z"}
+    opts = {"--width": 1280, "--height": 720, "--up": "z", "--frames": 1}
     rest = []
     i = 0
     while i < len(argv):
@@ -29,24 +34,47 @@ def parse_args():
         else:
             rest.append(argv[i])
             i += 1
-    if len(rest) != 2:
+    frames = opts["--frames"]
+    if len(rest) not in (2, 3) or (len(rest) == 3) != (frames > 1):
         sys.stderr.write("usage: blender -b --factory-startup --python blender_render.py -- "
-                         "OUT.png POSE.ply [--width N] [--height N] [--up z|y]\n")
+                         "OUT.png POSE.ply [POSE2.ply --frames N] [--width N] [--height N] "
+                         "[--up z|y]\n")
         sys.exit(2)
-    return rest[0], rest[1], opts["--width"], opts["--height"], opts["--up"]
+    return rest[0], rest[1:], frames, opts["--width"], opts["--height"], opts["--up"]
+
+
+def import_ply(path):
+    before = set(bpy.data.objects)
+    if hasattr(bpy.ops.import_mesh, "ply"):
+        bpy.ops.import_mesh.ply(filepath=path)
+    else:  # Blender >= 4.0
+        bpy.ops.wm.ply_import(filepath=path)
+    new = [o for o in bpy.data.objects if o not in before]
+    if len(new) != 1:
+        raise RuntimeError("importing %s made %d objects" % (path, len(new)))
+    return new[0]
 
 
 def main():
-    out, pose, width, height, up = parse_args()
+    out, poses, frames, width, height, up = parse_args()
     t0 = time.perf_counter()
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj, do_unlink=True)
 
-    if hasattr(bpy.ops.import_mesh, "ply"):
-        bpy.ops.import_mesh.ply(filepath=pose)
-    else:  # Blender >= 4.0
-        bpy.ops.wm.ply_import(filepath=pose)
-    obj = bpy.context.selected_objects[0]
+    obj = import_ply(poses[0])
+    key = None
+    if len(poses) == 2:
+        other = import_ply(poses[1])
+        if len(other.data.vertices) != len(obj.data.vertices):
+            raise RuntimeError("%s and %s differ in vertex count" % (poses[0], poses[1]))
+        co = [0.0] * (3 * len(other.data.vertices))
+        other.data.vertices.foreach_get("co", co)
+        obj.shape_key_add(name="Basis", from_mix=False)
+        key = obj.shape_key_add(name="pose_2", from_mix=False)
+        key.data.foreach_set("co", co)
+        mesh = other.data
+        bpy.data.objects.remove(other, do_unlink=True)
+        bpy.data.meshes.remove(mesh)
     # Shade Smooth (the importer leaves faces flat; keybake shades with vertex normals).
     obj.data.polygons.foreach_set("use_smooth", [True] * len(obj.data.polygons))
     obj.data.update()
@@ -81,10 +109,25 @@ def main():
     location, _scale = cam.camera_fit_coords(depsgraph, flat)
     cam.location = location
 
-    bpy.ops.render.render(write_still=True)
+    if key is None:
+        bpy.ops.render.render(write_still=True)
+        t_render = time.perf_counter()
+        sys.stderr.write("blender_render: %d vertices, import %.2f s, render %.2f s -> %s\n"
+                         % (len(obj.data.vertices), t_import - t0, t_render - t_import, out))
+        return
+    stem = out[:-4] if out.lower().endswith(".png") else out
+    t_first = t_import
+    for f in range(frames):
+        key.value = f / (frames - 1)
+        scene.render.filepath = "%s_%04d.png" % (stem, f)
+        bpy.ops.render.render(write_still=True)
+        if f == 0:
+            t_first = time.perf_counter()
     t_render = time.perf_counter()
-    sys.stderr.write("blender_render: %d vertices, import %.2f s, render %.2f s -> %s\n"
-                     % (len(obj.data.vertices), t_import - t0, t_render - t_import, out))
+    sys.stderr.write("blender_render: %d vertices, import %.2f s, first frame %.2f s, "
+                     "per frame %.3f s (frames 2..%d) -> %s_####.png\n"
+                     % (len(obj.data.vertices), t_import - t0, t_first - t_import,
+                        (t_render - t_first) / (frames - 1), frames, stem))
 
 
 try:

@@ -8,6 +8,9 @@
 #   * one 1280x720 frame: `keybake render POSES -o f_%04d.png --frames 0:1` against a
 #     Blender Workbench render of the pose (bench/blender_render.py) and against f3d
 #     rendering the pose file under Xvfb (`xvfb-run -a f3d --output=...`).
+#   * per rendered frame of an animation, 1280x720, start-up left out: keybake's
+#     (time of 31 frames - time of 1 frame) / 30 against Blender Workbench's frames 2..4 of
+#     a shape-key animation (timed inside Blender). SPEC.md §10 target: ratio >= 20.
 #
 # Every time is the wall clock of the whole process, as a user runs it (start-up, reading
 # the PLY files, writing the output), the median of 3 runs (1 with --quick).
@@ -256,6 +259,39 @@ for m in "${size_list[@]}"; do
     fi
   else
     add_row "$what" "$kr" "f3d (xvfb-run)" "not installed" ""
+  fi
+
+  # Per rendered frame of an animation, start-up left out: keybake's (T(1 + F frames) -
+  # T(1 frame)) / F from outside; Blender's frames 2..N of a shape-key animation, timed
+  # inside Blender by blender_render.py.
+  what="render per frame 1280x720, $label"
+  target=$([ "$m" -ge 20000 ] && echo 20 || echo "")
+  kf=""
+  if [ $have_render = 1 ] && [[ "$kr" =~ ^[0-9.]+$ ]]; then
+    frames=30
+    echo "timing: $what — keybake ($((frames + 1)) frames)" >&2
+    if ! kn=$(time_median "$out/keybake-anim.log" "$keybake_render" render "$poses" \
+                -o "$out/kb_anim_%04d.png" --frames "0:$((frames + 1))" --width 1280 --height 720 --up z -q); then
+      cat "$out/keybake-anim.log" >&2; echo "peers.sh: keybake render failed" >&2; exit 1
+    fi
+    kf=$(awk -v a="$kr" -v b="$kn" -v f="$frames" 'BEGIN { printf "%.4f", (b - a) / f }')
+    notes+=("keybake render ($label): 1 frame ${kr} s, $((frames + 1)) frames ${kn} s -> ${kf} s per frame")
+  fi
+  if [ $have_blender = 1 ] && [ -s "$out/blender.png" ]; then
+    echo "timing: $what — blender workbench (4 frames)" >&2
+    anim=("$blender" -b --factory-startup --python "$bench_dir/blender_render.py" --
+          "$out/blender_anim.png" "${pose_files[0]}" "${pose_files[$((keyframes / 2))]}" --frames 4
+          --width 1280 --height 720 --up z)
+    [ "$peer" = "Blender Workbench (xvfb-run)" ] && anim=(xvfb-run -a "${anim[@]}")
+    bf=""
+    if time_median "$out/blender-anim.log" "${anim[@]}" >/dev/null; then
+      bf=$(sed -n 's/.*per frame \([0-9.]*\) s.*/\1/p' "$out/blender-anim.log" | tail -n 1)
+    fi
+    if [ -n "$bf" ]; then
+      add_row "$what" "${kf:-n/a}" "$peer, frames 2..4" "$bf" "$target"
+    else
+      fail_note "Blender Workbench animation ($label)" "$out/blender-anim.log"
+    fi
   fi
 done
 

@@ -1,6 +1,7 @@
 // read_mesh: loads a pose file into memory and hands it to the reader its extension names.
 #include "io/mesh_reader.h"
 
+#include <sys/mman.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
@@ -13,15 +14,80 @@
 #include <mutex>
 #include <string>
 #include <system_error>
+#include <utility>
 
 #include "core/error.h"
 
 namespace kb {
 namespace {
 
-struct FileBytes {
-    std::unique_ptr<char[]> data;
-    size_t size = 0;
+#if defined(__SANITIZE_ADDRESS__)
+#define KB_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define KB_ASAN 1
+#endif
+#endif
+
+// A whole file in memory. Buffers of 2 MiB and more are anonymous memory mapped for them and
+// marked for 2 MiB pages (MADV_HUGEPAGE; Linux's default THP mode is "madvise"): a 9 MB pose
+// otherwise takes ~2200 page faults to read, and on virtual machines those cost more than
+// parsing it (`keybake info` of 11 poses of 200k vertices: 0.92 s before, 0.41 s after, on
+// the 2-core development VM). Best effort: without THP, 4 KiB pages as before. ASan builds
+// keep heap buffers, whose redzones catch a parser reading past the end.
+class FileBytes {
+public:
+    explicit FileBytes(size_t capacity) : capacity_(capacity) {
+        constexpr size_t kHuge = size_t(2) << 20;
+#ifndef KB_ASAN
+        if (capacity >= kHuge) {
+            map_bytes_ = (capacity + 2 * kHuge - 1) / kHuge * kHuge;  // room to align
+            map_ = mmap(nullptr, map_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
+                        -1, 0);
+            if (map_ == MAP_FAILED) throw std::bad_alloc();
+            data_ = reinterpret_cast<char*>((uintptr_t(map_) + kHuge - 1) & ~(kHuge - 1));
+            madvise(data_, (capacity + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);
+            return;
+        }
+#endif
+        heap_.reset(new char[capacity]);
+        data_ = heap_.get();
+    }
+    ~FileBytes() {
+        if (map_) munmap(map_, map_bytes_);
+    }
+    FileBytes(const FileBytes&) = delete;
+    FileBytes& operator=(const FileBytes&) = delete;
+    FileBytes(FileBytes&& o) noexcept {
+        swap(o);
+    }
+    FileBytes& operator=(FileBytes&& o) noexcept {
+        swap(o);
+        return *this;
+    }
+
+    char* data() const {
+        return data_;
+    }
+    size_t capacity() const {
+        return capacity_;
+    }
+    size_t size = 0;  // bytes read
+
+private:
+    void swap(FileBytes& o) noexcept {
+        std::swap(heap_, o.heap_);
+        std::swap(map_, o.map_);
+        std::swap(map_bytes_, o.map_bytes_);
+        std::swap(data_, o.data_);
+        std::swap(capacity_, o.capacity_);
+        std::swap(size, o.size);
+    }
+    std::unique_ptr<char[]> heap_;
+    void* map_ = nullptr;
+    size_t map_bytes_ = 0;
+    char* data_ = nullptr;
+    size_t capacity_ = 0;
 };
 
 FileBytes load_file(const std::string& path) {
@@ -30,20 +96,18 @@ FileBytes load_file(const std::string& path) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw InputError(path + ": cannot open: " + std::strerror(errno));
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(f, std::fclose);
-    FileBytes b;
     // One byte more than the size, so the end is seen without growing; files whose size is
     // unknown or changes (pipes) still read to the end.
     uintmax_t expected = std::filesystem::file_size(path, ec);
-    size_t capacity = (ec ? 0 : size_t(expected)) + 1;
-    b.data.reset(new char[capacity]);
+    FileBytes b((ec ? 0 : size_t(expected)) + 1);
     for (;;) {
-        if (b.size == capacity) {
-            std::unique_ptr<char[]> next(new char[2 * capacity]);
-            std::memcpy(next.get(), b.data.get(), b.size);
-            b.data = std::move(next);
-            capacity *= 2;
+        if (b.size == b.capacity()) {
+            FileBytes next(2 * b.capacity());
+            std::memcpy(next.data(), b.data(), b.size);
+            next.size = b.size;
+            b = std::move(next);
         }
-        size_t got = std::fread(b.data.get() + b.size, 1, capacity - b.size, f);
+        size_t got = std::fread(b.data() + b.size, 1, b.capacity() - b.size, f);
         if (got == 0) break;
         b.size += got;
     }
@@ -64,7 +128,7 @@ struct ObjCounts {
 };
 ObjCounts count_obj_records(const FileBytes& b) {
     ObjCounts c;
-    const char* p = b.data.get();
+    const char* p = b.data();
     const char* end = p + b.size;
     while (p < end) {
         while (p < end && (*p == ' ' || *p == '\t')) ++p;
@@ -139,8 +203,8 @@ Mesh read_mesh(const std::string& path) {
     const std::string ext = lower_extension(path);
     if (ext == ".ply" || ext == ".off") {
         FileBytes b = load_file(path);
-        return ext == ".ply" ? parse_ply(b.data.get(), b.size, path)
-                             : parse_off(b.data.get(), b.size, path);
+        return ext == ".ply" ? parse_ply(b.data(), b.size, path)
+                             : parse_off(b.data(), b.size, path);
     }
     if (ext == ".obj" || ext == ".stl" || ext == ".om") {
         std::error_code ec;
@@ -154,13 +218,12 @@ Mesh read_mesh(const std::string& path) {
             // drops faces it cannot add: either would alter the pose, so it is an error.
             ObjCounts c = count_obj_records(load_file(path));
             if (c.vertices != m.vertex_count() || c.faces != m.face_count())
-                throw InputError(path + ": the file has " + std::to_string(c.vertices) +
-                                 " vertices and " + std::to_string(c.faces) +
-                                 " faces, but OpenMesh's OBJ reader made " +
-                                 std::to_string(m.vertex_count()) + " and " +
-                                 std::to_string(m.face_count()) +
-                                 " of them (non-manifold, duplicate or invalid faces); "
-                                 "export as PLY or OFF instead");
+                throw InputError(
+                    path + ": the file has " + std::to_string(c.vertices) + " vertices and " +
+                    std::to_string(c.faces) + " faces, but OpenMesh's OBJ reader made " +
+                    std::to_string(m.vertex_count()) + " and " + std::to_string(m.face_count()) +
+                    " of them (non-manifold, duplicate or invalid faces); "
+                    "export as PLY or OFF instead");
         }
         return m;
     }
