@@ -93,8 +93,12 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         double t_ply = seconds_since(start);
         size_t bytes = 0;
         for (const auto& f : sink->outputs()) bytes += fs::file_size(f);
-        double t_seq = sequential_write_seconds((fs::path(dir) / "sequential.bin").string(), bytes);
+        // The disk's speed moves from one second to the next: the limit is the better of
+        // two sequential writes, one with the frames still on disk and one after.
+        std::string seq = (fs::path(dir) / "sequential.bin").string();
+        double t_seq = sequential_write_seconds(seq, bytes);
         for (const auto& f : sink->outputs()) fs::remove(f);
+        t_seq = std::min(t_seq, sequential_write_seconds(seq, bytes));
         BenchRow row;
         row.name = "per-frame PLY, 200k vertices";
         row.value = double(bytes) / t_ply * 1e-6;
