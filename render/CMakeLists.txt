@@ -97,6 +97,7 @@ if(TARGET keybake_tests)
   file(GLOB KB_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/render/*_test.cpp)
   target_sources(keybake_tests PRIVATE ${KB_RENDER_TESTS})
   target_link_libraries(keybake_tests PRIVATE keybake_render)
+  target_compile_definitions(keybake_tests PRIVATE KEYBAKE_HAS_RENDER)
   # Rendering tests write their failed images (actual + difference) here for a person.
   set_source_files_properties(${KB_RENDER_TESTS} PROPERTIES COMPILE_DEFINITIONS
     "KEYBAKE_RENDER_ARTIFACTS=\"${CMAKE_BINARY_DIR}/render-test-artifacts\"")

@@ -47,6 +47,20 @@ TEST_P(RefusedInput, ExitTwoNamesFileAndPlaceWritesNothingAndStaysSmall) {
     }
     if (c.info && !c.file.empty())
         expect_refused(run_bounded({"info", path}), starts, c.contains, "info");
+#ifdef KEYBAKE_HAS_RENDER
+    // render reads the poses with the same code; it loads the renderer (OSMesa, LLVM,
+    // OpenImageIO: ~0.7 s, ~1 GiB of address space) first, so it gets a larger bound, and
+    // the ASan build, where bake and info already run every case, leaves it out.
+    if (c.info && !c.file.empty() && !test::address_sanitizer_build()) {
+        test::RunOptions o;
+        o.address_space_bytes = kRenderAddressSpace;
+        auto r = test::run_keybake({"render", dir + "/k0.ply", path, dir + "/k2.ply", "-o",
+                                    out + "/f_%04d.png", "--threads", "2", "--device", "cpu"},
+                                   o);
+        expect_refused(r, starts, c.contains, "render");
+        EXPECT_EQ(files_under(out), std::vector<std::string>{}) << "a refused render wrote output";
+    }
+#endif
 }
 // Poses that do not share vertices and faces, and problems with the inputs themselves.
 std::vector<Refused> pose_set_cases() {

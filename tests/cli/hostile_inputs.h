@@ -22,6 +22,9 @@ namespace fs = std::filesystem;
 // reserve about 200 MiB of address space with --threads 2.
 inline constexpr size_t kAddressSpace = size_t(512) << 20;
 inline constexpr long kMaxRssKib = 200 * 1024;
+// `render` maps the renderer's libraries first (about 1 GiB of address space with llvmpipe);
+// a reader that tried to allocate for a count of 2^31 or 10^9 would still exceed this.
+inline constexpr size_t kRenderAddressSpace = size_t(2) << 30;
 
 inline test::RunResult run_bounded(const std::vector<std::string>& args) {
     test::RunOptions o;
