@@ -59,8 +59,9 @@ std::unique_ptr<FrameSink> sink_for(const BakeSettings& s, std::vector<std::stri
     if (ext == ".pc2") return make_pc2_writer(s.output);
     auto format = mesh_format_for(s.output);
     if (!format)
-        throw InputError(s.output + ": unknown output type (use anim.glb, anim.gltf, "
-                                    "frames/frame_%04d.ply, .off, .obj or anim.pc2)");
+        throw InputError(s.output +
+                         ": unknown output type (use anim.glb, anim.gltf, "
+                         "frames/frame_%04d.ply, .off, .obj or anim.pc2)");
     auto pattern = parse_frame_pattern(s.output);
     if (!pattern)
         throw InputError(s.output +
@@ -98,7 +99,8 @@ int run_bake(const BakeSettings& s) {
         timings = bake(BakeContext{poses, timeline, scheme, range}, *backend, *sink, hooks);
     } catch (const Cancelled& c) {
         progress.clear();
-        std::fprintf(stderr, "Interrupted (%s): %zu complete output file(s) kept, no partial file\n",
+        std::fprintf(stderr,
+                     "Interrupted (%s): %zu complete output file(s) kept, no partial file\n",
                      c.signal == SIGTERM ? "SIGTERM" : "SIGINT", sink->outputs().size());
         return 128 + c.signal;
     }
@@ -116,27 +118,26 @@ int run_bake(const BakeSettings& s) {
                      poses.keyframe_count(), scheme_name(scheme), backend->name().c_str(),
                      pool.thread_count(), total, s.output.c_str());
     if (s.json) {
-        nlohmann::json j = {
-            {"frames", range.count()},
-            {"first_frame", range.first},
-            {"total_frames", timeline.frame_count()},
-            {"vertices", poses.vertex_count()},
-            {"faces", poses.face_count()},
-            {"keyframes", poses.keyframe_count()},
-            {"inputs", poses.names},
-            {"key_times", timeline.key_times},
-            {"fps", timeline.fps},
-            {"scheme", scheme_name(scheme)},
-            {"device", backend->name()},
-            {"device_note", device.note},
-            {"threads", pool.thread_count()},
-            {"outputs", sink->outputs()},
-            {"warnings", warnings},
-            {"seconds",
-             {{"read", read_seconds},
-              {"blend", timings.blend},
-              {"write", timings.write},
-              {"total", total}}}};
+        nlohmann::json j = {{"frames", range.count()},
+                            {"first_frame", range.first},
+                            {"total_frames", timeline.frame_count()},
+                            {"vertices", poses.vertex_count()},
+                            {"faces", poses.face_count()},
+                            {"keyframes", poses.keyframe_count()},
+                            {"inputs", poses.names},
+                            {"key_times", timeline.key_times},
+                            {"fps", timeline.fps},
+                            {"scheme", scheme_name(scheme)},
+                            {"device", backend->name()},
+                            {"device_note", device.note},
+                            {"threads", pool.thread_count()},
+                            {"outputs", sink->outputs()},
+                            {"warnings", warnings},
+                            {"seconds",
+                             {{"read", read_seconds},
+                              {"blend", timings.blend},
+                              {"write", timings.write},
+                              {"total", total}}}};
         std::printf("%s\n", j.dump().c_str());
     }
     return 0;

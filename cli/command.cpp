@@ -120,10 +120,14 @@ std::unique_ptr<Backend> make_backend(DeviceChoice& device, const PoseSet& poses
 
 namespace {
 std::atomic<int> g_stop_signal{0};
-void on_stop_signal(int sig) { g_stop_signal.store(sig); }
+void on_stop_signal(int sig) {
+    g_stop_signal.store(sig);
+}
 }  // namespace
 
-const std::atomic<int>& stop_signal() { return g_stop_signal; }
+const std::atomic<int>& stop_signal() {
+    return g_stop_signal;
+}
 
 void install_stop_handlers() {
     struct sigaction sa = {};

@@ -25,9 +25,10 @@ std::string version_text() {
 
 int main(int argc, char** argv) {
     std::setlocale(LC_ALL, "C");
-    CLI::App app{"keybake: bakes keyframe pose meshes (PLY/OFF) into animations by per-vertex "
-                 "Bezier interpolation.",
-                 "keybake"};
+    CLI::App app{
+        "keybake: bakes keyframe pose meshes (PLY/OFF) into animations by per-vertex "
+        "Bezier interpolation.",
+        "keybake"};
     app.set_version_flag("--version", version_text());
     app.require_subcommand(1);
     app.fallthrough(false);

@@ -49,7 +49,7 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
             timings.blend += seconds_since(start);
 
             wait_pending();
-            const float* colors = !blend                   ? nullptr
+            const float* colors = !blend                  ? nullptr
                                   : poses.blends_colors() ? slot.colors.data()
                                   : poses.has_colors()    ? poses.colors[0].data()
                                                           : nullptr;

@@ -59,10 +59,14 @@ private:
 void blend_range(const float* const* keys, const float* weights, int count, float* out,
                  size_t begin, size_t end) {
     switch (count) {
-        case 1: return blend_fixed_range<1>(keys, weights, out, begin, end);
-        case 2: return blend_fixed_range<2>(keys, weights, out, begin, end);
-        case 3: return blend_fixed_range<3>(keys, weights, out, begin, end);
-        case 4: return blend_fixed_range<4>(keys, weights, out, begin, end);
+        case 1:
+            return blend_fixed_range<1>(keys, weights, out, begin, end);
+        case 2:
+            return blend_fixed_range<2>(keys, weights, out, begin, end);
+        case 3:
+            return blend_fixed_range<3>(keys, weights, out, begin, end);
+        case 4:
+            return blend_fixed_range<4>(keys, weights, out, begin, end);
         default:
             for (size_t i = begin; i < end; ++i) out[i] = blend_any(keys, weights, count, i);
     }

@@ -19,11 +19,11 @@ struct BakeContext {
 };
 
 struct Frame {
-    int64_t index;                         // global frame number
-    double time;                           // seconds
-    const std::vector<KeyWeight>& weights; // the scheme's weights at `time`
-    const float* positions;                // #V by 3, or null when no sink asked for them
-    const float* colors;                   // #V by 4 (blended or pose 0's), or null
+    int64_t index;                          // global frame number
+    double time;                            // seconds
+    const std::vector<KeyWeight>& weights;  // the scheme's weights at `time`
+    const float* positions;                 // #V by 3, or null when no sink asked for them
+    const float* colors;                    // #V by 4 (blended or pose 0's), or null
 };
 
 class FrameSink {

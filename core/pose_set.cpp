@@ -15,8 +15,8 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
     }
     const std::string& first = set.names.front();
     if (mesh.vertex_count() != set.vertex_count())
-        throw InputError(name + ": vertex count " + std::to_string(mesh.vertex_count()) +
-                         " vs " + std::to_string(set.vertex_count()) + " in " + first +
+        throw InputError(name + ": vertex count " + std::to_string(mesh.vertex_count()) + " vs " +
+                         std::to_string(set.vertex_count()) + " in " + first +
                          " (all poses must share vertices and faces)");
     Mesh shared;
     shared.face_offsets.swap(set.face_offsets);

@@ -33,8 +33,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     std::filesystem::path p(path_);
     std::string dir = p.parent_path().string();
     create_directories(dir);
-    temp_ = (dir.empty() ? std::string() : dir + "/") + "." + p.filename().string() +
-            ".kbtmp-XXXXXX";
+    temp_ =
+        (dir.empty() ? std::string() : dir + "/") + "." + p.filename().string() + ".kbtmp-XXXXXX";
     fd_ = mkostemp(temp_.data(), O_CLOEXEC);
     if (fd_ < 0) {
         int e = errno;

@@ -6,7 +6,8 @@ namespace kb {
 
 std::string FramePattern::format(int64_t frame) const {
     std::string digits = std::to_string(frame);
-    if (int(digits.size()) < width) digits.insert(0, size_t(width) - digits.size(), zero_pad ? '0' : ' ');
+    if (int(digits.size()) < width)
+        digits.insert(0, size_t(width) - digits.size(), zero_pad ? '0' : ' ');
     return prefix + digits + suffix;
 }
 

@@ -30,7 +30,9 @@ std::string pc2_rest_mesh_path(const std::string& pc2_path) {
 
 namespace {
 
-uint8_t to_byte(float c) { return uint8_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); }
+uint8_t to_byte(float c) {
+    return uint8_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
+}
 
 void append_float(std::string& s, float v) {
     char buf[32];
@@ -63,7 +65,9 @@ public:
         const size_t m = poses_.vertex_count();
         text_.clear();
         switch (format_) {
-            case MeshFormat::ply: text_ = ply_header(colors != nullptr); break;
+            case MeshFormat::ply:
+                text_ = ply_header(colors != nullptr);
+                break;
             case MeshFormat::off:
                 text_ = colors ? "COFF\n" : "OFF\n";
                 append_uint(text_, m);
@@ -71,7 +75,9 @@ public:
                 append_uint(text_, poses_.face_count());
                 text_ += " 0\n";
                 break;
-            case MeshFormat::obj: text_ = "# keybake frame\n"; break;
+            case MeshFormat::obj:
+                text_ = "# keybake frame\n";
+                break;
         }
         if (!ascii_) {
             file.write(text_);
@@ -201,7 +207,8 @@ public:
         file->start_writeback();
         if (committing_.size() >= kInFlight) wait_for_oldest();
         AtomicFile* f = file.get();
-        committing_.push_back({std::move(file), std::async(std::launch::async, [f] { f->commit(); })});
+        committing_.push_back(
+            {std::move(file), std::async(std::launch::async, [f] { f->commit(); })});
     }
 
     // Frames are committed, and listed as outputs, in frame order.
@@ -271,7 +278,9 @@ public:
         vertices_ = poses.vertex_count();
     }
 
-    void write_frame(const Frame& frame) override { cache_->write(frame.positions, vertices_ * 12); }
+    void write_frame(const Frame& frame) override {
+        cache_->write(frame.positions, vertices_ * 12);
+    }
 
     void finish() override {
         rest_->commit();

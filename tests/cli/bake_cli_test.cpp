@@ -56,8 +56,8 @@ TEST_P(BakeEveryScheme, EveryFrameEqualsTheFloat64Evaluation) {
     const PoseDir& in = figure_dir();
     std::string scheme = GetParam();
     std::string out = test::scratch_dir("cli_scheme_" + scheme);
-    auto r = run_keybake({"bake", in.dir, "-o", out + "/f_%04d.ply", "--scheme", scheme,
-                          "--json", "--quiet"});
+    auto r = run_keybake(
+        {"bake", in.dir, "-o", out + "/f_%04d.ply", "--scheme", scheme, "--json", "--quiet"});
     ASSERT_EQ(r.code, 0) << r.err;
     auto j = nlohmann::json::parse(r.out);
     // 11 keyframes, default duration 2 s, 30 fps: 61 frames.
@@ -106,9 +106,10 @@ TEST(BakeCli, FramePiecesTogetherEqualOneRun) {
     std::string whole = test::scratch_dir("cli_whole"), parts = test::scratch_dir("cli_parts");
     ASSERT_EQ(run_keybake({"bake", in.dir, "-o", whole + "/f_%04d.ply", "-q"}).code, 0);
     for (const char* range : {":20", "20:45", "45:"})
-        ASSERT_EQ(run_keybake({"bake", in.dir, "-o", parts + "/f_%04d.ply", "--frames", range, "-q"})
-                      .code,
-                  0);
+        ASSERT_EQ(
+            run_keybake({"bake", in.dir, "-o", parts + "/f_%04d.ply", "--frames", range, "-q"})
+                .code,
+            0);
     int count = 0;
     for (const auto& e : fs::directory_iterator(whole)) {
         ++count;
@@ -144,8 +145,9 @@ TEST(BakeCli, ExplicitTimesFromFlagAndFile) {
     const PoseDir& in = figure_dir();
     std::string out = test::scratch_dir("cli_times");
     std::string times = "0,0.1,0.3,0.35,0.5,0.8,0.9,1.0,1.2,1.25,1.5";
-    test::write_file(out + "/times.txt", "# seconds\n0\n0.1\n0.3\n0.35\n0.5\n0.8\n0.9\n1.0\n1.2\n"
-                                         "1.25\n1.5\n");
+    test::write_file(out + "/times.txt",
+                     "# seconds\n0\n0.1\n0.3\n0.35\n0.5\n0.8\n0.9\n1.0\n1.2\n"
+                     "1.25\n1.5\n");
     auto a = run_keybake({"bake", in.dir, "-o", out + "/a_%d.ply", "--times", times, "--scheme",
                           "catmull-rom", "--json", "-q"});
     auto b = run_keybake({"bake", in.dir, "-o", out + "/b_%d.ply", "--times-file",

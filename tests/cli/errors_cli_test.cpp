@@ -62,7 +62,8 @@ TEST(CliErrors, BadInputNamesTheFile) {
     std::string d = tetra_dir("err_input");
     std::string o = d + "/out/f_%d.ply";
     expect_error({"bake", d + "/t0.ply", d + "/nope.ply", "-o", o}, 2, d + "/nope.ply");
-    test::write_file(d + "/bad.ply", "ply\nformat ascii 1.0\nelement vertex 4\nend_header\n1 2 3\n");
+    test::write_file(d + "/bad.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 4\nend_header\n1 2 3\n");
     expect_error({"info", d + "/bad.ply"}, 2, d + "/bad.ply");
     // A pose with other faces: the message names it and the face.
     Mesh m;

@@ -60,8 +60,9 @@ TEST(CpuBackend, SplitsAcrossThreadsLikeOneThread) {
     b->blend(w, pb.data(), cb.data());
     EXPECT_EQ(pa, pb);
     EXPECT_EQ(ca, cb);
-    EXPECT_NEAR(pa[123], 0.1 * set.positions[0][123] + 0.2 * set.positions[1][123] +
-                             0.3 * set.positions[2][123] + 0.4 * set.positions[3][123],
+    EXPECT_NEAR(pa[123],
+                0.1 * set.positions[0][123] + 0.2 * set.positions[1][123] +
+                    0.3 * set.positions[2][123] + 0.4 * set.positions[3][123],
                 1e-6);
 }
 
@@ -167,8 +168,7 @@ TEST(PoseSet, MismatchNamesTheFileAndHow) {
         add_pose(set, std::move(other_face), "d.ply");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("d.ply: face 0 differs from pose0"),
-                  std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("d.ply: face 0 differs from pose0"), std::string::npos)
             << e.what();
     }
 }

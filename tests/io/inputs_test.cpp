@@ -12,8 +12,8 @@ namespace kb {
 namespace {
 
 TEST(NaturalSort, NumbersCompareByValue) {
-    std::vector<std::string> v = {"pose_10.ply", "pose_2.ply", "pose_1.ply", "pose_02b.ply",
-                                  "a.ply", "pose_100.ply", "pose_9.ply"};
+    std::vector<std::string> v = {"pose_10.ply", "pose_2.ply",   "pose_1.ply", "pose_02b.ply",
+                                  "a.ply",       "pose_100.ply", "pose_9.ply"};
     std::sort(v.begin(), v.end(), natural_less);
     std::vector<std::string> want = {"a.ply",      "pose_1.ply",  "pose_2.ply",  "pose_02b.ply",
                                      "pose_9.ply", "pose_10.ply", "pose_100.ply"};
@@ -28,8 +28,8 @@ TEST(ExpandInputs, DirectoryListsPoseFilesInNaturalOrder) {
     for (const char* n : {"pose_10.ply", "pose_2.PLY", "pose_1.off", "notes.txt", "pose_3.obj"})
         test::write_file(dir + "/" + n, "x");
     auto paths = expand_inputs({dir});
-    std::vector<std::string> want = {dir + "/pose_1.off", dir + "/pose_2.PLY",
-                                     dir + "/pose_3.obj", dir + "/pose_10.ply"};
+    std::vector<std::string> want = {dir + "/pose_1.off", dir + "/pose_2.PLY", dir + "/pose_3.obj",
+                                     dir + "/pose_10.ply"};
     EXPECT_EQ(paths, want);
 }
 

@@ -172,8 +172,7 @@ TEST(MeshReader, ReadsObjThroughOpenMesh) {
 TEST(MeshReader, ObjThatOpenMeshWouldAlterIsAnInputError) {
     // Two triangles wound the same way along edge 1-2: OpenMesh clones their vertices.
     const std::string dir = test::scratch_dir("mesh_reader_obj_bad");
-    test::write_file(dir + "/bad.obj",
-                     "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 4 2 3\n");
+    test::write_file(dir + "/bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 4 2 3\n");
     try {
         read_mesh(dir + "/bad.obj");
         FAIL() << "no error";

@@ -6,9 +6,9 @@
 #include <filesystem>
 
 #include "core/bake.h"
+#include "core/error.h"
 #include "core/thread_pool.h"
 #include "io/atomic_file.h"
-#include "core/error.h"
 #include "io/mesh_reader.h"
 #include "tests/support/fixtures.h"
 
@@ -82,8 +82,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, FrameMeshes,
 TEST(FrameMeshes, BinaryPlyBytesAreExactlyHeaderVerticesFaces) {
     std::string dir = test::scratch_dir("writers_bytes");
     PoseSet set = quad_poses(false);
-    auto sink = make_frame_mesh_writer(*parse_frame_pattern(dir + "/f_%d.ply"), MeshFormat::ply,
-                                       false);
+    auto sink =
+        make_frame_mesh_writer(*parse_frame_pattern(dir + "/f_%d.ply"), MeshFormat::ply, false);
     run_sink(set, *sink, {0, 1});
     std::string bytes = test::read_file(dir + "/f_0.ply");
     size_t header = bytes.find("end_header\n") + 11;
