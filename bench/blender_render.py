@@ -15,11 +15,15 @@
 # keybake render's default view. Workbench needs an OpenGL context: where Blender cannot
 # make one headless, run it under xvfb-run (peers.sh retries so when a headless run fails).
 import math
+import os
 import sys
 import time
 
 import bpy
 from mathutils import Euler, Vector
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from blender_common import import_ply  # noqa: E402
 
 
 def parse_args():
@@ -41,18 +45,6 @@ def parse_args():
                          "[--up z|y]\n")
         sys.exit(2)
     return rest[0], rest[1:], frames, opts["--width"], opts["--height"], opts["--up"]
-
-
-def import_ply(path):
-    before = set(bpy.data.objects)
-    if hasattr(bpy.ops.import_mesh, "ply"):
-        bpy.ops.import_mesh.ply(filepath=path)
-    else:  # Blender >= 4.0
-        bpy.ops.wm.ply_import(filepath=path)
-    new = [o for o in bpy.data.objects if o not in before]
-    if len(new) != 1:
-        raise RuntimeError("importing %s made %d objects" % (path, len(new)))
-    return new[0]
 
 
 def main():

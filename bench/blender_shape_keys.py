@@ -16,10 +16,14 @@
 # the scene range (export_force_sampling), as keybake's default "sampled" glTF curve does.
 #
 # Needs python3-numpy (the Debian package's exporter imports it; apt does not pull it in).
+import os
 import sys
 import time
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from blender_common import import_ply  # noqa: E402
 
 
 def parse_args():
@@ -43,19 +47,6 @@ def parse_args():
                          "OUT.glb POSE1.ply POSE2.ply ... [--fps N] [--interval-frames N]\n")
         sys.exit(2)
     return rest[0], rest[1:], fps, interval
-
-
-def import_ply(path):
-    """Imports one PLY and returns the new object."""
-    before = set(bpy.data.objects)
-    if hasattr(bpy.ops.import_mesh, "ply"):
-        bpy.ops.import_mesh.ply(filepath=path)
-    else:  # Blender >= 4.0
-        bpy.ops.wm.ply_import(filepath=path)
-    new = [o for o in bpy.data.objects if o not in before]
-    if len(new) != 1:
-        raise RuntimeError("importing %s made %d objects" % (path, len(new)))
-    return new[0]
 
 
 def main():
