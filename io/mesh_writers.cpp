@@ -208,7 +208,7 @@ public:
         if (committing_.size() >= kInFlight) wait_for_oldest();
         AtomicFile* f = file.get();
         committing_.push_back(
-            {std::move(file), std::async(std::launch::async, [f] { f->commit(); })});
+            {std::move(file), std::async(std::launch::async, [f] { f->commit(); }).share()});
     }
 
     // Frames are committed, and listed as outputs, in frame order.
@@ -216,14 +216,26 @@ public:
         while (!committing_.empty()) wait_for_oldest();
     }
 
-    std::vector<std::string> outputs() const override { return outputs_; }
+    // Frames still committing are waited for and listed when they made it: they are
+    // complete files (an interrupted bake reports them as kept).
+    std::vector<std::string> outputs() const override {
+        std::vector<std::string> out = outputs_;
+        for (const Commit& c : committing_) {
+            try {
+                c.done.get();
+                out.push_back(c.file->path());
+            } catch (...) {
+            }
+        }
+        return out;
+    }
 
 private:
     static constexpr size_t kInFlight = 4;
 
     struct Commit {
         std::unique_ptr<AtomicFile> file;
-        std::future<void> done;
+        std::shared_future<void> done;
     };
 
     void wait_for_oldest() {
