@@ -1,6 +1,8 @@
 #include "render/render_job.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/bake.h"
 #include "core/error.h"
@@ -78,6 +80,20 @@ RenderReport run_render_job(const RenderJob& job) {
             Framing framing =
                 frame_bounds(bounds, job.view, double(job.width) / job.height, job.turntable > 0);
             report.bounds_seconds = seconds_since(start);
+            // Culling the back faces of closed parts is invisible only from outside them. A
+            // --camera-distance inside the animation's bounding sphere may put the camera
+            // inside the character (and the near plane through it): draw everything
+            // two-sided then.
+            double radius = 0;
+            for (int corner = 0; corner < 8; ++corner) {
+                double r2 = 0;
+                for (int a = 0; a < 3; ++a) {
+                    double v = (corner >> a & 1) ? bounds.max[a] : bounds.min[a];
+                    r2 += (v - framing.centre[a]) * (v - framing.centre[a]);
+                }
+                radius = std::max(radius, std::sqrt(r2));
+            }
+            if (framing.distance <= radius) mesh.closed_triangles = 0;
 
             MeshRenderer renderer(gl, mesh, job.width, job.height, job.samples);
             report.samples = renderer.samples();

@@ -359,6 +359,20 @@ TEST(RenderCommand, FramesKeepTheirGlobalNumbers) {
     EXPECT_EQ(j["first_frame"], 3);
 }
 
+TEST(RenderCommand, ACameraInsideTheCharacterSeesItsInsideWalls) {
+    // --camera-distance 0.05 puts the camera inside the torso: back faces are all it can see,
+    // so the closed parts must not be culled there (they are when framed from outside).
+    std::string out = test::scratch_dir("render_inside");
+    render_ok({wave_dir(), "-o", out + "/in.png", "--pose", "0", "--camera-distance", "0.05",
+               "--elevation", "0", "--width", "64", "--height", "48", "--background",
+               "transparent"});
+    Image image = read_image(out + "/in.png");
+    size_t covered = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) covered += image.at(x, y)[3] == 255;
+    EXPECT_GT(covered, size_t(image.width * image.height) * 9 / 10);
+}
+
 TEST(RenderCommand, PeakMemoryDoesNotGrowWithFrameCount) {
     // 31 and 301 frames of a 20k-vertex character at 320x180: frames are encoded and written
     // as they come, so the longer run holds no more than the shorter one.
