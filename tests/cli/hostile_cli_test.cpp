@@ -1,8 +1,9 @@
 // Hostile input through the keybake binary (issue #6): every class of the shared hostile
 // corpus (files that break OpenMesh 9's readers; not part of this repository), reproduced
 // by files written here, and the other malformed inputs a pipeline meets. Each refused
-// input must give exit 2 and one message that names the file, the place (line or byte offset) and the problem, write no output,
-// and stay within a small address space (RLIMIT_AS) and resident set: a reader that trusts
+// input must give exit 2 and one message that names the file, the place (line or byte
+// offset) and the problem, write no output, and stay within a small address space
+// (RLIMIT_AS) and resident set: a reader that trusts
 // a count in a file and allocates for it fails here with "out of memory" (exit 1) instead.
 // Inputs that are unusual but valid (CRLF, no final newline, odd but legal faces) must load
 // exactly.
