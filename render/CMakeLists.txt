@@ -54,8 +54,8 @@ endif()
 message(STATUS "keybake render: OSMesa + OpenImageIO ${OpenImageIO_VERSION}")
 
 # keybake_render: the renderer's code, position independent so it can go into the plugin.
-# It names no core library: the plugin links its own PIC copy of core (below), the tests and
-# the benchmark link keybake_lib.
+# It names no core library: the plugin links its own PIC copy of core (below), the tests link
+# keybake_lib. render_bench.cpp is here too: `keybake bench` runs it through the plugin.
 file(GLOB KB_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER KB_RENDER_SOURCES EXCLUDE REGEX "/render_plugin\\.cpp$")
 add_library(keybake_render STATIC ${KB_RENDER_SOURCES})

@@ -381,6 +381,10 @@ TEST_P(Interrupted, KeepsCompleteFramesLeavesNoTemporariesAndResumes) {
     EXPECT_LT(kept.size(), reference.size()) << "the signal came after the bake ended";
     for (const auto& [name, bytes] : kept)
         EXPECT_TRUE(bytes == reference[name]) << name << " is not complete";
+    // The message counts every file kept, the frames whose commit was in flight included.
+    EXPECT_NE(message.find(": " + std::to_string(kept.size()) + " complete output file(s) kept"),
+              std::string::npos)
+        << kept.size() << " files kept; " << message;
 
     // The same command again: the outputs of an uninterrupted run.
     ASSERT_EQ(run_keybake(bake_args(p, dir + "/f_%04d.ply", more)).code, 0);
