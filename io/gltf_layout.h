@@ -1,0 +1,45 @@
+#pragma once
+// Layout stage of the glTF writer: plans every accessor and buffer view of the document from
+// the poses and the collected weights (nothing is written yet). Owns the data decisions:
+// dense or sparse morph targets, index and colour component types, the --compress mesh
+// (io/gltf_compress) and the animation's keys (sampled LINEAR or exact CUBICSPLINE).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/pose_set.h"
+#include "core/scheme_curves.h"
+#include "io/gltf_buffer.h"
+#include "io/gltf_compress.h"
+#include "io/gltf_writer.h"
+
+namespace kb::gltf {
+
+// What the layout is planned from. The planned views read the poses, triangles and normals
+// when the buffer is written, so these must outlive the Layout.
+struct LayoutInput {
+    const std::string& path;  // the output, for messages
+    const PoseSet& poses;
+    const std::vector<uint32_t>& triangles;          // of pose 0's faces
+    const std::vector<std::vector<float>>& normals;  // per keyframe, in the poses' axes
+    const std::optional<WeightPolynomials>& curves;  // set: exact CUBICSPLINE keys
+    const std::vector<double>& times;                // baked frame times
+    std::vector<float> weights;                      // w_1 ... w_p-1 per frame (sampled)
+};
+
+// The planned document: its buffers and which accessor is what.
+struct Layout {
+    Buffers buffers;
+    std::optional<PositionGrid> grid;  // --compress: the node's transform
+    int position = -1, normal = -1, color = -1, indices = -1;
+    std::vector<std::pair<int, int>> targets;  // POSITION, NORMAL per morph target
+    int input = -1, output = -1;               // the sampler's; -1: no animation
+    const char* interpolation = "LINEAR";
+};
+
+// Throws InputError when two key times are the same in float32.
+Layout plan_layout(LayoutInput input, const GltfOptions& options);
+
+}  // namespace kb::gltf
