@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hardening checks (issue #6; docs/reliability.md), each in its own build directory:
+# Hardening checks (docs/reliability.md), each in its own build directory:
 #   werror  the whole project with -DKEYBAKE_WERROR=ON                      (build-werror)
 #   asan    the project with ASan + UBSan, then the full ctest suite under it (build-asan)
 #   fuzz    the libFuzzer targets, KEYBAKE_FUZZ_SECONDS (default 60) each    (build-fuzz)
@@ -7,7 +7,7 @@
 # Any warning, sanitizer report, failed test or fuzzer finding fails the script. Findings
 # are saved as build-fuzz/findings/<target>-crash-<sha1> (and the like): copy one into
 # tests/fuzz/regressions/<target>/ once fixed, and the normal test build replays it.
-# Needs what scripts/install-deps.sh installs (clang and libclang-rt-14-dev for the fuzzers).
+# Needs what scripts/install-test-deps.sh installs (clang and libclang-rt-14-dev for the fuzzers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
