@@ -15,7 +15,7 @@ struct BenchRow {
     std::string unit;        // "GB/s", "MB/s", "s", "frames/s"
     double limit = 0;        // the machine's limit (or a peer) for the same work, 0 if none
     std::string limit_name;  // "STREAM triad"
-    double target = 0;       // SPEC §10 ratio to reach (value / limit), 0 if none
+    double target = 0;       // value / limit to reach (docs/performance.md#targets), 0 if none
     std::string note;
     double ratio() const { return limit > 0 ? value / limit : 0; }
 };

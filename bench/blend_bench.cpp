@@ -14,7 +14,6 @@ namespace kb {
 
 namespace {
 
-using bench::best_seconds;
 using bench::key_name;
 
 // STREAM triad a = b + s c over n floats, split like the blend.

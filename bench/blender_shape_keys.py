@@ -1,7 +1,7 @@
 # Blender's own route for what `keybake bake POSES -o anim.glb` does: the poses become shape
 # keys of one mesh, their values are keyed over the timeline, and the glTF exporter writes
 # the morph targets and their weight animation. Used by bench/peers.sh as the peer to beat
-# (SPEC.md §10: keybake >= 20x faster).
+# (docs/performance.md#targets: keybake >= 20x faster).
 #
 #   blender -b --factory-startup --python bench/blender_shape_keys.py -- \
 #       OUT.glb POSE1.ply POSE2.ply ... [--fps 30] [--interval-frames 6]

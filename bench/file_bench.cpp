@@ -16,8 +16,8 @@
 #include "io/gltf_writer.h"
 #include "io/inputs.h"
 #include "io/mesh_writers.h"
-#include "tests/support/blender_ply.h"
-#include "tests/support/figure.h"
+#include "samples/figure/blender_ply.h"
+#include "samples/figure/figure.h"
 
 namespace kb {
 
@@ -25,7 +25,6 @@ namespace {
 
 using bench::key_name;
 using clock_type = bench::Clock;
-using bench::seconds_since;
 
 // A w x w grid of quads bent into a wave that moves with k: ~w^2 vertices.
 Mesh wave_grid(size_t w, int k) {
@@ -118,14 +117,14 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
     {
         std::vector<std::string> paths;
         {
-            test::FigureOptions fo;
+            FigureOptions fo;
             fo.target_vertices = 200000;
-            std::vector<Mesh> meshes = test::make_figure_poses(fo);
+            std::vector<Mesh> meshes = make_figure_poses(fo);
             for (size_t k = 0; k < meshes.size(); ++k) {
                 char name[32];
                 std::snprintf(name, sizeof name, "/pose_%02zu.ply", k + 1);
                 paths.push_back(dir + name);
-                test::write_blender_ply(paths.back(), meshes[k]);
+                write_blender_ply(paths.back(), meshes[k]);
             }
         }
         auto start = clock_type::now();

@@ -4,13 +4,14 @@
 #
 #   * glTF bake of 11 poses: `keybake bake POSES -o anim.glb` against Blender's headless
 #     shape-key -> glTF export of the same poses (bench/blender_shape_keys.py).
-#     SPEC.md §10 target at 200k vertices: ratio >= 20.
+#     Target at 200k vertices (docs/performance.md#targets): ratio >= 20.
 #   * one 1280x720 frame: `keybake render POSES -o f_%04d.png --frames 0:1` against a
 #     Blender Workbench render of the pose (bench/blender_render.py) and against f3d
 #     rendering the pose file under Xvfb (`xvfb-run -a f3d --output=...`).
 #   * per rendered frame of an animation, 1280x720, start-up left out: keybake's
 #     (time of 31 frames - time of 1 frame) / 30 against Blender Workbench's frames 2..4 of
-#     a shape-key animation (timed inside Blender). SPEC.md §10 target: ratio >= 20.
+#     a shape-key animation (timed inside Blender). Target (docs/performance.md#targets):
+#     ratio >= 20.
 #
 # Every time is the wall clock of the whole process, as a user runs it (start-up, reading
 # the PLY files, writing the output), the median of 3 runs (1 with --quick).
@@ -138,7 +139,7 @@ fail_note() {  # fail_note WHAT LOG
 rows=()
 add_row() {  # add_row WHAT KEYBAKE_S PEER PEER_S [TARGET_RATIO]
   local ratio="n/a" target=""
-  [ -n "${5:-}" ] && target=">= ${5}x (SPEC §10)"
+  [ -n "${5:-}" ] && target=">= ${5}x (docs/performance.md#targets)"
   if [[ "$2" =~ ^[0-9.]+$ && "$4" =~ ^[0-9.]+$ ]]; then
     ratio=$(awk -v k="$2" -v p="$4" 'BEGIN { if (k > 0) printf "%.1fx", p / k; else print "n/a" }')
     if [ -n "${5:-}" ] && [ "$ratio" != "n/a" ]; then

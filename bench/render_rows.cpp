@@ -9,11 +9,11 @@
 #include "bench/timing.h"
 
 #ifdef KEYBAKE_HAS_RENDER
-#include "cli/render_plugin.h"
 #include "core/backend.h"
 #include "core/thread_pool.h"
+#include "render/plugin_loader.h"
 #include "render/render_bench.h"
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 #endif
 
 namespace kb {
@@ -43,9 +43,9 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
     const Size sizes[] = {{20000, options.quick ? 20 : 60, "40k"},
                           {200000, options.quick ? 8 : 20, "400k"}};
     for (const Size& size : sizes) {
-        test::FigureOptions fo;
+        FigureOptions fo;
         fo.target_vertices = size.vertices;
-        std::vector<Mesh> meshes = test::make_figure_poses(fo);
+        std::vector<Mesh> meshes = make_figure_poses(fo);
         PoseSet poses;
         for (size_t k = 0; k < meshes.size(); ++k) {
             add_pose(poses, std::move(meshes[k]), bench::key_name(int(k)));

@@ -1,29 +1,16 @@
 #pragma once
-// Small helpers the benchmarks share: wall-clock timing and pose names.
+// Small helpers the benchmarks share: the clock (timing itself is core/stopwatch.h) and
+// pose names.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
 
+#include "core/stopwatch.h"
+
 namespace kb::bench {
 
 using Clock = std::chrono::steady_clock;
-
-inline double seconds_since(Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// Best of `reps` runs of fn, in seconds (the least disturbed run on a shared machine).
-template <typename F>
-double best_seconds(int reps, F&& fn) {
-    double best = 1e30;
-    for (int r = 0; r < reps; ++r) {
-        auto start = Clock::now();
-        fn();
-        best = std::min(best, seconds_since(start));
-    }
-    return best;
-}
 
 // "k0", "k1", ...; built with snprintf: GCC 12 warns falsely (-Wrestrict) on
 // "k" + std::to_string(k).

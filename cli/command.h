@@ -1,6 +1,7 @@
 #pragma once
 // The pieces every command shares: how a command registers itself with the parser, the
-// timing/scheme/device options, and the turning of those options into core objects.
+// timing and scheme options, the backend, signals and messages. Checking flag values is
+// cli/options.h.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <functional>
@@ -8,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "cli/options.h"
 #include "core/backend.h"
-#include "core/schemes.h"
-#include "core/timeline.h"
+#include "core/stopwatch.h"
 
 namespace kb {
 
@@ -30,31 +31,6 @@ Command add_bench_command(CLI::App& app);  // cli/bench_command.cpp
 Command add_render_command(CLI::App& app);  // cli/render_command.cpp
 #endif
 
-// --fps --duration --times --times-file --frames (SPEC §3)
-struct TimingSettings {
-    double fps = 30;
-    double duration = 0;  // <= 0: 0.2 s per keyframe interval
-    std::string times, times_file, frames;
-};
-void add_timing_options(CLI::App& cmd, TimingSettings& s);
-Timeline timeline_for(const TimingSettings& s, size_t keyframes);
-
-// --scheme NAME
-void add_scheme_option(CLI::App& cmd, std::string& scheme);
-Scheme scheme_for(const std::string& name);
-
-// --device auto|cpu|cuda: the device a command may use and why (for --json).
-struct DeviceChoice {
-    bool cuda = false;
-    std::string note;
-    bool required = false;  // --device cuda: never fall back to the CPU
-    int cuda_block = 256;   // --cuda-block: threads per block
-    bool quiet = false;     // no warning when make_backend falls back to the CPU
-};
-// auto: CUDA when built in and device 0 answers, else the CPU, with the reason in `note`.
-// Throws InputError for a bad cuda_block, UnavailableError (exit 3) for cuda when the build
-// has no CUDA or no device is usable, saying what is missing.
-DeviceChoice choose_device(const std::string& device, int cuda_block = 256);
 // The backend for that choice, blending the pose set (which must outlive it). When the
 // poses do not fit in device memory: with auto, the CPU backend (device.cuda and .note
 // updated, a warning printed unless device.quiet); with cuda, UnavailableError.
@@ -66,6 +42,13 @@ const std::atomic<int>& stop_signal();
 void install_stop_handlers();
 
 void print_warning(bool quiet, const std::string& text);
-double seconds_since(std::chrono::steady_clock::time_point start);
+
+// The one message for an interrupted run ("Interrupted (SIGINT): 3 complete output file(s)
+// kept, no partial file"); returns its exit code, 128 + signal.
+int report_interrupted(int signal, size_t files_kept);
+
+// --fps --duration --times --times-file --frames, and --scheme, on a subcommand.
+void add_timing_options(CLI::App& cmd, TimingSettings& s);
+void add_scheme_option(CLI::App& cmd, std::string& scheme);
 
 }  // namespace kb

@@ -6,6 +6,8 @@
 
 #include "cli/command.h"
 #include "core/error.h"
+#include "core/suggest.h"
+#include "io/output_formats.h"
 
 namespace {
 
@@ -14,11 +16,44 @@ std::string version_text() {
 #ifdef KEYBAKE_HAS_CUDA
     s += ", cuda";
 #endif
-    s += "\noutputs: glb, gltf, ply, off, obj, pc2";
+    s += "\noutputs:";
+    bool first = true;
+    for (const kb::OutputFormat& f : kb::output_formats()) {
+#ifndef KEYBAKE_HAS_RENDER
+        if (f.command == kb::OutputCommand::render) continue;
+#endif
+        s += std::string(first ? " " : ", ") + f.name;
+        first = false;
+    }
 #ifdef KEYBAKE_HAS_RENDER
-    s += ", png (OSMesa)";
+    s += " (render: OSMesa)";
 #endif
     return s;
+}
+
+// "--schem" -> " (did you mean \"--scheme\"?)" among the flags of `app`.
+std::string flag_hint(const CLI::App& app, const std::string& given) {
+    std::string name = given.substr(0, given.find('='));
+    std::vector<std::string> flags;
+    for (const CLI::Option* o : app.get_options()) {
+        for (const std::string& l : o->get_lnames()) flags.push_back("--" + l);
+        for (const std::string& s : o->get_snames()) flags.push_back("-" + s);
+    }
+    return kb::did_you_mean(name, flags);
+}
+
+// CLI11's "The following argument was not expected: --schem" plus the closest flag.
+std::string parse_error_text(const CLI::App& app, const CLI::ParseError& e) {
+    std::string text = e.what();
+    const CLI::App* cmd = app.get_subcommands().empty() ? &app : app.get_subcommands()[0];
+    if (const auto* extras = dynamic_cast<const CLI::ExtrasError*>(&e); extras && cmd) {
+        for (const std::string& arg : cmd->remaining())
+            if (arg.size() > 1 && arg[0] == '-') {
+                std::string hint = flag_hint(*cmd, arg);
+                if (!hint.empty()) return text + hint;
+            }
+    }
+    return text;
 }
 
 }  // namespace
@@ -44,14 +79,16 @@ int main(int argc, char** argv) {
         return 2;
     }
     std::string first = argv[1], names;
+    std::vector<std::string> command_names;
     bool known = first[0] == '-';
     for (const kb::Command& c : commands) {
         known = known || c.app->get_name() == first;
         names += (names.empty() ? "" : ", ") + c.app->get_name();
+        command_names.push_back(c.app->get_name());
     }
     if (!known) {
-        std::fprintf(stderr, "Error: unknown command \"%s\" (commands: %s)\n", first.c_str(),
-                     names.c_str());
+        std::fprintf(stderr, "Error: unknown command \"%s\"%s (commands: %s)\n", first.c_str(),
+                     kb::did_you_mean(first, command_names).c_str(), names.c_str());
         return 2;
     }
     try {
@@ -63,7 +100,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "Error: %s\nRun 'keybake %s--help' for usage.\n", e.what(),
+        std::fprintf(stderr, "Error: %s\nRun 'keybake %s--help' for usage.\n",
+                     parse_error_text(app, e).c_str(),
                      app.get_subcommands().empty()
                          ? ""
                          : (app.get_subcommands()[0]->get_name() + " ").c_str());

@@ -1,73 +1,144 @@
 #include "core/bake.h"
 
-#include <chrono>
-#include <future>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include "core/stopwatch.h"
 
 namespace kb {
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+
+// One thread for the whole bake that runs the sink's writes, one at a time, while the loop
+// blends the next frame. Destroying it waits for the write in flight.
+class WriteThread {
+public:
+    WriteThread() : thread_([this] { run(); }) {}
+    ~WriteThread() {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stop_ = true;
+        }
+        changed_.notify_all();
+        thread_.join();
+    }
+
+    // Waits for the previous write (rethrowing its error), then starts `job`.
+    void start(std::function<void()> job) {
+        wait();
+        std::lock_guard<std::mutex> lock(mutex_);
+        job_ = std::move(job);
+        busy_ = true;
+        changed_.notify_all();
+    }
+
+    // Waits for the write in flight; rethrows its error.
+    void wait() {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [this] { return !busy_; });
+        if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    }
+
+    double seconds() const { return seconds_; }  // in the writes so far (after wait())
+
+private:
+    void run() {
+        std::unique_lock<std::mutex> lock(mutex_);
+        for (;;) {
+            changed_.wait(lock, [this] { return job_ || stop_; });
+            if (!job_) return;
+            std::function<void()> job = std::move(job_);
+            job_ = nullptr;
+            lock.unlock();
+            auto start = std::chrono::steady_clock::now();
+            std::exception_ptr error;
+            try {
+                job();
+            } catch (...) {
+                error = std::current_exception();
+            }
+            lock.lock();
+            seconds_ += seconds_since(start);
+            error_ = error;
+            busy_ = false;
+            changed_.notify_all();
+        }
+    }
+
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::function<void()> job_;
+    bool busy_ = false, stop_ = false;
+    std::exception_ptr error_;
+    double seconds_ = 0;
+    std::thread thread_;  // last: starts once the state above exists
+};
+
 }  // namespace
+
+FrameWeights frame_weights(const BakeContext& context, int64_t f) {
+    if (context.frame_at) return context.frame_at(f);
+    double t = context.timeline.frame_time(f);
+    return {t, scheme_weights(context.scheme, context.timeline.key_times, t)};
+}
 
 BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
                  const BakeHooks& hooks) {
-    using clock = std::chrono::steady_clock;
     const PoseSet& poses = context.poses;
     const bool blend = sink.needs_positions();
     const size_t m = poses.vertex_count();
 
-    // Two buffers: frame f is blended into slot f % 2 while the sink writes slot (f-1) % 2.
-    struct Slot {
-        std::vector<float> positions, colors;
-        std::vector<KeyWeight> weights;
-    };
-    Slot slots[2];
+    // Two blend buffers: the sink reads `latest` (frame f-1) while frame f is blended into
+    // the other one. A frame that repeats the previous weights reuses `latest`.
+    std::vector<float> positions[2], colors[2];
     if (blend)
-        for (Slot& s : slots) {
-            s.positions.resize(3 * m);
-            if (poses.blends_colors()) s.colors.resize(4 * m);
+        for (int b = 0; b < 2; ++b) {
+            positions[b].resize(3 * m);
+            if (poses.blends_colors()) colors[b].resize(4 * m);
         }
+    FrameWeights frames[2];  // frame f's weights in frames[f % 2]
+    int latest = -1;
 
     BakeTimings timings;
     sink.begin(context);
-    std::future<double> pending;  // the write in flight; returns its seconds
-    auto wait_pending = [&] {
-        if (pending.valid()) timings.write += pending.get();
-    };
+    std::optional<WriteThread> writer;  // after the buffers: destroyed (joined) before them
+    if (blend) writer.emplace();
 
     const int64_t total = context.range.count();
-    try {
-        for (int64_t f = context.range.first; f < context.range.last; ++f) {
-            if (hooks.cancel && hooks.cancel->load()) throw Cancelled{hooks.cancel->load()};
-            Slot& slot = slots[f % 2];
-            double t = context.timeline.frame_time(f);
-            slot.weights = scheme_weights(context.scheme, context.timeline.key_times, t);
-            auto start = clock::now();
-            if (blend) backend.blend(slot.weights, slot.positions.data(), slot.colors.data());
-            timings.blend += seconds_since(start);
-
-            wait_pending();
-            const float* colors = !blend                  ? nullptr
-                                  : poses.blends_colors() ? slot.colors.data()
-                                  : poses.has_colors()    ? poses.colors[0].data()
-                                                          : nullptr;
-            pending = std::async(std::launch::async, [&sink, &slot, f, t, blend, colors] {
-                auto write_start = clock::now();
-                sink.write_frame(
-                    Frame{f, t, slot.weights, blend ? slot.positions.data() : nullptr, colors});
-                return seconds_since(write_start);
+    for (int64_t f = context.range.first; f < context.range.last; ++f) {
+        if (hooks.cancel && hooks.cancel->load()) throw Cancelled{hooks.cancel->load()};
+        FrameWeights& frame = frames[f % 2];
+        frame = frame_weights(context, f);
+        if (!blend) {
+            auto start = std::chrono::steady_clock::now();
+            sink.write_frame(Frame{f, frame.time, frame.weights, nullptr, nullptr});
+            timings.write += seconds_since(start);
+        } else {
+            if (latest < 0 || !same_weights(frame.weights, frames[(f + 1) % 2].weights)) {
+                int next = latest < 0 ? 0 : 1 - latest;
+                auto start = std::chrono::steady_clock::now();
+                backend.blend(frame.weights, positions[next].data(),
+                              colors[next].empty() ? nullptr : colors[next].data());
+                timings.blend += seconds_since(start);
+                latest = next;
+            }
+            const float* p = positions[latest].data();
+            const float* c = poses.frame_colors(colors[latest].data());
+            writer->start([&sink, &frame, f, p, c] {
+                sink.write_frame(Frame{f, frame.time, frame.weights, p, c});
             });
-            if (hooks.progress) hooks.progress(f - context.range.first, total);
         }
-        wait_pending();
-    } catch (...) {
-        // Never leave the writer running on buffers that are about to go away.
-        if (pending.valid()) pending.wait();
-        throw;
+        if (hooks.progress) hooks.progress(f - context.range.first, total);
     }
-    auto finish_start = clock::now();
+    if (writer) {
+        writer->wait();
+        timings.write += writer->seconds();
+    }
+    auto finish_start = std::chrono::steady_clock::now();
     sink.finish();
     timings.write += seconds_since(finish_start);
     if (hooks.progress) hooks.progress(total, total);

@@ -1,7 +1,9 @@
 #pragma once
-// The bake loop: for each frame, scheme weights -> backend blend -> sink. Frames are
-// streamed through two buffers, so the sink writes frame f while frame f+1 is blended;
-// memory does not grow with the frame count.
+// The bake loop, the one place frames are produced: for each frame, its weights -> backend
+// blend -> sink. `bake`, `render` (sequences, turntables, stills) and the render benchmark
+// all run it. Frames are streamed through two buffers, so the sink writes frame f on the
+// loop's writer thread while frame f+1 is blended; memory does not grow with the frame
+// count, and no thread is started per frame.
 #include <atomic>
 #include <functional>
 
@@ -26,7 +28,16 @@ struct BakeHooks {
     std::function<void(int64_t done, int64_t total)> progress;
 };
 
+// Runs frames context.range through the sink: begin, write_frame for each frame in order,
+// finish. A frame's time and weights come from context.frame_at when it is set, else from
+// the timeline and the scheme. A frame whose weights equal the previous frame's is not
+// blended again (a still, a turntable of one pose). Sinks that do not need positions
+// (glTF) are called on this thread and nothing is blended.
 BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
                  const BakeHooks& hooks = {});
+
+// Frame f of `context` as the bake loop sees it: context.frame_at, or the timeline's time
+// and the scheme's weights at it.
+FrameWeights frame_weights(const BakeContext& context, int64_t f);
 
 }  // namespace kb

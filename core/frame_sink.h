@@ -1,6 +1,7 @@
 #pragma once
 // Consumers of baked frames: the file writers in io/ and the renderer in render/.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,12 +11,21 @@
 
 namespace kb {
 
+// What frame f shows: its time and the keyframe weights that make it.
+struct FrameWeights {
+    double time = 0;
+    std::vector<KeyWeight> weights;
+};
+
 // What every sink may need to know about the whole bake, given once before the frames.
 struct BakeContext {
     const PoseSet& poses;
     const Timeline& timeline;
     Scheme scheme;
     FrameRange range;
+    // Set for frames that are not the timeline's (turntables, stills): what frame f shows.
+    // Empty: frame f is the timeline's, weighted by the scheme.
+    std::function<FrameWeights(int64_t)> frame_at = {};
 };
 
 struct Frame {

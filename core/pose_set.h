@@ -22,6 +22,15 @@ struct PoseSet {
     size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
     bool has_colors() const { return !colors.empty(); }
     bool blends_colors() const { return colors.size() > 1; }
+    // The colours keyframe k is drawn with: its own when colours blend, else pose 0's, or
+    // null when the poses have none.
+    const float* key_colors(size_t k) const {
+        return blends_colors() ? colors[k].data() : has_colors() ? colors[0].data() : nullptr;
+    }
+    // The colours of a blended frame: `blended` (#V by 4) when colours blend, else as above.
+    const float* frame_colors(const float* blended) const {
+        return blends_colors() ? blended : key_colors(0);
+    }
 };
 
 // Adds `mesh` as the next keyframe. The first pose defines vertex count and faces; a later

@@ -168,6 +168,12 @@ std::vector<std::string> scheme_names() {
     return names;
 }
 
+std::vector<Scheme> all_schemes() {
+    std::vector<Scheme> schemes;
+    for (const Name& n : kNames) schemes.push_back(n.scheme);
+    return schemes;
+}
+
 std::vector<KeyWeight> scheme_weights(Scheme scheme, const std::vector<double>& times, double t) {
     if (times.size() < 2) return {{0, 1.0}};
     if (!(t > times.front())) t = times.front();  // NaN too

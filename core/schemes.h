@@ -1,5 +1,5 @@
 #pragma once
-// Interpolation schemes as weights (SPEC §2, §4): the frame at time t is
+// Interpolation schemes as weights (docs/schemes.md): the frame at time t is
 // F(t) = sum_k w_k(t) K_k with sum_k w_k = 1. Every scheme but `bezier` has at most 4
 // non-zero weights.
 #include <cstddef>
@@ -17,11 +17,21 @@ struct KeyWeight {
     double weight;  // may be negative (catmull-rom, bezier2-through)
 };
 
+// The same keyframes with exactly the same weights, in the same order.
+inline bool same_weights(const std::vector<KeyWeight>& a, const std::vector<KeyWeight>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (a[i].key != b[i].key || a[i].weight != b[i].weight) return false;
+    return true;
+}
+
 // The scheme's name as on the command line ("bezier2-through").
 const char* scheme_name(Scheme scheme);
 std::optional<Scheme> parse_scheme(const std::string& name);
 // All names, in the order of the enum.
 std::vector<std::string> scheme_names();
+// Every scheme, in the same order.
+std::vector<Scheme> all_schemes();
 
 // The weights of the keyframes for time t. `times` are the keyframe times (strictly
 // increasing, at least 2). t is clamped to [times.front(), times.back()]. Entries are in

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "core/quote.h"
 
 namespace kb {
 
@@ -19,28 +20,6 @@ std::string number_text(double value) {
     char buf[64];
     auto res = std::to_chars(buf, buf + sizeof(buf), value);
     return std::string(buf, res.ptr);
-}
-
-// A token as an error message shows it: quoted, at most 32 characters, bytes that are not
-// printable ASCII as \xNN (a times file may hold anything, and a message stays one line).
-std::string quoted(std::string_view token) {
-    static const char hex[] = "0123456789abcdef";
-    std::string s = "\"";
-    for (size_t i = 0; i < token.size(); ++i) {
-        if (i == 32) {
-            s += "...";
-            break;
-        }
-        auto c = static_cast<unsigned char>(token[i]);
-        if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
-            s += char(c);
-        } else {
-            s += "\\x";
-            s += hex[c >> 4];
-            s += hex[c & 15];
-        }
-    }
-    return s + "\"";
 }
 
 bool is_separator(char c) {
@@ -75,28 +54,30 @@ std::vector<double> uniform_key_times(size_t keyframes, double duration) {
 }
 
 Timeline make_timeline(size_t keyframes, double duration, const std::vector<double>& times,
-                       double fps) {
+                       double fps, const TimingNames& names) {
     if (keyframes < 2)
         throw InputError("at least 2 keyframes are needed, got " + std::to_string(keyframes));
     if (!std::isfinite(fps) || fps <= 0)
-        throw InputError("--fps must be a finite number greater than 0, got " + number_text(fps));
+        throw InputError(names.fps + " must be a finite number greater than 0, got " +
+                         number_text(fps));
 
     Timeline tl;
     tl.fps = fps;
     if (times.empty()) {
         if (!std::isfinite(duration))
-            throw InputError("--duration must be a finite number, got " + number_text(duration));
+            throw InputError(names.duration + " must be a finite number, got " +
+                             number_text(duration));
         tl.key_times = uniform_key_times(keyframes, duration);
     } else {
         if (times.size() != keyframes)
-            throw InputError("--times has " + std::to_string(times.size()) + " values for " +
+            throw InputError(names.times + " has " + std::to_string(times.size()) + " values for " +
                              std::to_string(keyframes) + " keyframes");
         for (size_t k = 0; k < times.size(); ++k) {
             if (!std::isfinite(times[k]))
-                throw InputError("--times: value " + std::to_string(k + 1) +
+                throw InputError(names.times + ": value " + std::to_string(k + 1) +
                                  " is not a finite number (" + number_text(times[k]) + ")");
             if (k > 0 && !(times[k] > times[k - 1]))
-                throw InputError("--times: value " + std::to_string(k + 1) + " (" +
+                throw InputError(names.times + ": value " + std::to_string(k + 1) + " (" +
                                  number_text(times[k]) + ") is not greater than value " +
                                  std::to_string(k) + " (" + number_text(times[k - 1]) + ")");
         }
@@ -106,7 +87,7 @@ Timeline make_timeline(size_t keyframes, double duration, const std::vector<doub
     double span = tl.key_times.back() - tl.key_times.front();
     double frames = span * fps + 1e-9;  // frame_count() - 1 before the floor
     if (!(frames < kMaxFrames))
-        throw InputError("--fps " + number_text(fps) + " over " + number_text(span) +
+        throw InputError(names.fps + " " + number_text(fps) + " over " + number_text(span) +
                          " s of keyframes gives more than 100000000 frames");
     return tl;
 }
@@ -168,10 +149,11 @@ std::vector<double> parse_times(const std::string& text, const std::string& sour
     return values;
 }
 
-FrameRange parse_frame_range(const std::string& spec, int64_t frame_count) {
+FrameRange parse_frame_range(const std::string& spec, int64_t frame_count,
+                             const std::string& name) {
     if (spec.empty()) return {0, frame_count};
     auto fail = [&](const std::string& what) {
-        return InputError("--frames " + spec + ": " + what);
+        return InputError(name + " " + spec + ": " + what);
     };
 
     size_t colon = spec.find(':');
@@ -198,7 +180,7 @@ FrameRange parse_frame_range(const std::string& spec, int64_t frame_count) {
 
     bool end_given = single || !b_text.empty();
     if (end_given && first > last) throw fail("start is after end");
-    if (end_given && first == last) throw InputError("--frames " + spec + " selects no frames");
+    if (end_given && first == last) throw InputError(name + " " + spec + " selects no frames");
     if (first >= frame_count)
         throw fail("start " + std::to_string(first) + " is not below the frame count " +
                    std::to_string(frame_count) + " (frames are 0 to " +

@@ -1,14 +1,7 @@
-# The CUDA backend (SPEC §9): built when nvcc is found (KEYBAKE_CUDA=AUTO, the default) or
-# required (ON: the configure fails without nvcc); never with OFF. Adds keybake_cuda to
-# keybake with KEYBAKE_HAS_CUDA defined, the GPU tests to keybake_tests and the
-# keybake-cuda-bench tool that scripts/gpu-check.sh runs.
-
-# Tests that need no GPU and no CUDA build: the shared kernel body on the CPU and the
-# --device / --cuda-block command line (which also holds when CUDA is not built).
-if(TARGET keybake_tests)
-  target_sources(keybake_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cuda/blend_body_test.cpp
-                                       ${PROJECT_SOURCE_DIR}/tests/cuda/device_cli_test.cpp)
-endif()
+# The CUDA backend (docs/cuda.md#building): built when nvcc is found (KEYBAKE_CUDA=AUTO, the
+# default) or required (ON: the configure fails without nvcc); never with OFF. Defines
+# keybake_cuda (whose users, cli/ and bench/, get KEYBAKE_HAS_CUDA) and the keybake-cuda-bench
+# tool that scripts/gpu-check.sh runs; tests/CMakeLists.txt adds the GPU tests when it exists.
 
 if(KEYBAKE_CUDA STREQUAL "OFF")
   message(STATUS "keybake: CUDA backend off (KEYBAKE_CUDA=OFF)")
@@ -41,7 +34,10 @@ message(STATUS "keybake: CUDA backend on (nvcc ${CMAKE_CUDA_COMPILER_VERSION}, "
 
 add_library(keybake_cuda STATIC blend_kernel.cu normals_kernel.cu cuda_device.cpp
                                 cuda_backend.cpp blend_timing.cpp)
-target_link_libraries(keybake_cuda PUBLIC keybake_lib CUDA::cudart_static)
+target_link_libraries(keybake_cuda PUBLIC keybake_core CUDA::cudart_static)
+# Users of keybake_cuda (cli/, bench/, the tests) get KEYBAKE_HAS_CUDA.
+target_compile_definitions(keybake_cuda INTERFACE KEYBAKE_HAS_CUDA)
+target_include_directories(keybake_cuda PUBLIC ${PROJECT_SOURCE_DIR})
 set_target_properties(keybake_cuda PROPERTIES
   CUDA_ARCHITECTURES "${KEYBAKE_CUDA_ARCHITECTURES}"
   CUDA_STANDARD 17
@@ -57,17 +53,7 @@ if(KEYBAKE_WERROR)
   target_compile_options(keybake_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--Werror=all-warnings>)
 endif()
 
-target_link_libraries(keybake PRIVATE keybake_cuda)
-target_compile_definitions(keybake PRIVATE KEYBAKE_HAS_CUDA)
-
 # Times the blend kernel against a device-to-device copy, and counts the transfers.
 add_executable(keybake-cuda-bench cuda_bench.cpp)
 target_compile_options(keybake-cuda-bench PRIVATE ${KB_WARNINGS})
 target_link_libraries(keybake-cuda-bench PRIVATE keybake_cuda)
-
-if(TARGET keybake_tests)
-  target_sources(keybake_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cuda/cuda_backend_test.cpp
-                                       ${PROJECT_SOURCE_DIR}/tests/cuda/cuda_normals_test.cpp)
-  target_link_libraries(keybake_tests PRIVATE keybake_cuda)
-  target_compile_definitions(keybake_tests PRIVATE KEYBAKE_HAS_CUDA)
-endif()

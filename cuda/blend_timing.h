@@ -1,7 +1,8 @@
 #pragma once
-// The blend kernel against a device-to-device copy moving the same bytes (SPEC §10: the
-// kernel should reach 0.7 x the copy's bandwidth for m >= 1M), timed with CUDA events:
-// 10 warm-up runs, then the median of `runs`. Used by keybake-cuda-bench and keybake bench.
+// The blend kernel against a device-to-device copy moving the same bytes (the kernel should
+// reach 0.7 x the copy's bandwidth for m >= 1M: docs/performance.md#targets), timed with CUDA
+// events: 10 warm-up runs, then the median of `runs`. Used by keybake-cuda-bench and keybake
+// bench.
 #include <cstddef>
 
 namespace kb {

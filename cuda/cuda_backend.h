@@ -1,7 +1,7 @@
 #pragma once
-// The CUDA backend (SPEC §9): keyframes uploaded once and resident on device 0, one blend
-// kernel per frame (one thread per vertex), frames copied back through pinned buffers on
-// two streams. No CUDA header is needed to use it.
+// The CUDA backend (docs/cuda.md): keyframes uploaded once and resident on device 0, one
+// blend kernel per frame (one thread per vertex), frames copied back through pinned buffers
+// on two streams. No CUDA header is needed to use it.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -41,7 +41,8 @@ struct CudaOptions {
     size_t chunk_vertices = size_t(1) << 19;
 };
 
-// What crossed the bus, for tests and the benchmark (SPEC §9: keyframes go down once).
+// What crossed the bus, for tests and the benchmark (keyframes go down once:
+// docs/cuda.md#data-movement).
 struct CudaTransfers {
     uint64_t keyframe_bytes = 0;    // host -> device, keyframe arrays (in the constructor)
     uint64_t keyframe_copies = 0;   // number of those copies

@@ -1,7 +1,7 @@
-// keybake-cuda-bench: the blend kernel against a device-to-device copy (SPEC §10: the blend
-// should reach 0.7 x the copy's bandwidth for m >= 1M), timed with CUDA events (warm-up,
-// then the median of many runs), and the backend's transfer counters over a bake (the
-// keyframes go down once). Exit 3 without a usable device, 1 on a CUDA error.
+// keybake-cuda-bench: the blend kernel against a device-to-device copy (the blend should
+// reach 0.7 x the copy's bandwidth for m >= 1M: docs/performance.md#targets), timed with CUDA
+// events (warm-up, then the median of many runs), and the backend's transfer counters over a
+// bake (the keyframes go down once). Exit 3 without a usable device, 1 on a CUDA error.
 #include <cuda_runtime_api.h>
 
 #include <algorithm>

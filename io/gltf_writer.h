@@ -1,5 +1,5 @@
 #pragma once
-// The glTF 2.0 sink (SPEC §7): keyframe 0 as the base mesh, keyframes 1 ... p-1 as morph
+// The glTF 2.0 sink (docs/gltf.md): keyframe 0 as the base mesh, keyframes 1 ... p-1 as morph
 // targets (deltas K_k - K_0), and the scheme's weights w_1 ... w_p-1 per frame as a
 // `weights` animation. Needs no blended positions: base + sum_k w_k (K_k - K_0) =
 // sum_k w_k K_k because the weights sum to 1.

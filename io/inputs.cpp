@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/thread_pool.h"
 #include "io/mesh_reader.h"
+#include "io/paths.h"
 
 namespace fs = std::filesystem;
 
@@ -38,8 +39,7 @@ bool natural_less(const std::string& a, const std::string& b) {
 }
 
 bool is_pose_file(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    const std::string ext = lower_extension(path);
     return ext == ".ply" || ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".om";
 }
 

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "io/paths.h"
 
 namespace kb {
 namespace {
@@ -113,13 +114,6 @@ FileBytes load_file(const std::string& path) {
     }
     if (std::ferror(f)) throw InputError(path + ": read error: " + std::strerror(errno));
     return b;
-}
-
-std::string lower_extension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext)
-        if (c >= 'A' && c <= 'Z') c = char(c - 'A' + 'a');
-    return ext;
 }
 
 // The numbers of "v" and "f" records of an OBJ file: what OpenMesh must give back.

@@ -10,14 +10,14 @@
 #include <future>
 
 #include "io/atomic_file.h"
+#include "io/paths.h"
 
 static_assert(std::endian::native == std::endian::little, "writers assume a little-endian host");
 
 namespace kb {
 
 std::optional<MeshFormat> mesh_format_for(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    const std::string ext = lower_extension(path);
     if (ext == ".ply") return MeshFormat::ply;
     if (ext == ".off") return MeshFormat::off;
     if (ext == ".obj") return MeshFormat::obj;

@@ -57,8 +57,7 @@ struct AsciiOff {
         if (c.at_end()) fail(std::string("the file ends before the ") + what);
         std::string_view tok = c.peek_token();
         int64_t v;
-        if (!c.take_int(v))
-            fail(std::string("expected the ") + what + ", found " + scan::quote(tok));
+        if (!c.take_int(v)) fail(std::string("expected the ") + what + ", found " + quoted(tok));
         if (v < 0 || v > int64_t(UINT32_MAX))
             fail(std::string("the ") + what + " " + std::string(tok) + " is out of range");
         return uint64_t(v);
@@ -72,10 +71,10 @@ struct AsciiOff {
             std::string_view tok = c.peek_token();
             int64_t edges;
             if (!c.take_int(edges) || edges < 0)
-                fail("expected the edge count, found " + scan::quote(tok));
+                fail("expected the edge count, found " + quoted(tok));
             c.skip_blanks();
             if (!c.at_line_end())
-                fail("unexpected " + scan::quote(c.peek_token()) + " after the counts");
+                fail("unexpected " + quoted(c.peek_token()) + " after the counts");
         }
 
         // At least 2 bytes (a digit and a separator) per value, the last one excepted.
@@ -108,7 +107,7 @@ struct AsciiOff {
                 if (!c.take_double(vals[n], n < 3))
                     fail("vertex", i,
                          "expected a " + std::string(n < 3 ? "finite " : "") + "number, found " +
-                             scan::quote(tok));
+                             quoted(tok));
                 ++n;
             }
             bool ok =
@@ -149,8 +148,7 @@ struct AsciiOff {
                      "truncated: the file ends, the header declares " + str(fcount) + " faces");
             std::string_view tok = c.peek_token();
             int64_t n;
-            if (!c.take_int(n))
-                fail("face", f, "expected a vertex count, found " + scan::quote(tok));
+            if (!c.take_int(n)) fail("face", f, "expected a vertex count, found " + quoted(tok));
             if (n < 3)
                 fail("face", f, "has " + std::to_string(n) + " vertices, a face needs at least 3");
             if (uint64_t(n) > vcount)
@@ -171,7 +169,7 @@ struct AsciiOff {
                 tok = c.peek_token();
                 int64_t v;
                 if (!c.take_int(v))
-                    fail("face", f, "expected a vertex index, found " + scan::quote(tok));
+                    fail("face", f, "expected a vertex index, found " + quoted(tok));
                 if (v < 0 || uint64_t(v) >= vcount)
                     fail("face", f,
                          "vertex index " + std::string(tok) + " out of range (" + str(vcount) +
@@ -186,11 +184,11 @@ struct AsciiOff {
                 tok = c.peek_token();
                 double v;
                 if (k == 4 || !c.take_double(v, false))
-                    fail("face", f, "unexpected " + scan::quote(tok) + " after the vertex indices");
+                    fail("face", f, "unexpected " + quoted(tok) + " after the vertex indices");
             }
         }
         c.skip_space();
-        if (!c.at_end()) fail("unexpected " + scan::quote(c.peek_token()) + " after the last face");
+        if (!c.at_end()) fail("unexpected " + quoted(c.peek_token()) + " after the last face");
         return m;
     }
 };
@@ -372,14 +370,14 @@ Mesh parse_off(const char* data, size_t size, const std::string& name) {
         } else {
             throw InputError(name + ": line " + str(c.line) +
                              ": not an OFF file (expected a [ST][C][N]OFF keyword, found " +
-                             scan::quote(tok) + ")");
+                             quoted(tok) + ")");
         }
     }
     if (four)
-        throw InputError(name + ": line " + str(c.line) + ": " + scan::quote(tok.substr(0, i + 3)) +
+        throw InputError(name + ": line " + str(c.line) + ": " + quoted(tok.substr(0, i + 3)) +
                          ": 4-dimensional (4OFF) vertices are not supported");
     if (ndim)
-        throw InputError(name + ": line " + str(c.line) + ": " + scan::quote(tok.substr(0, i + 3)) +
+        throw InputError(name + ": line " + str(c.line) + ": " + quoted(tok.substr(0, i + 3)) +
                          ": n-dimensional (nOFF) vertices are not supported");
     c.p += i + 3;  // counts may be glued to the keyword: "OFF8 6 12"
     c.skip_blanks();
@@ -388,7 +386,7 @@ Mesh parse_off(const char* data, size_t size, const std::string& name) {
         c.skip_blanks();
         if (!c.at_line_end())
             throw InputError(name + ": line " + str(c.line) + ": unexpected " +
-                             scan::quote(c.peek_token()) + " after OFF BINARY");
+                             quoted(c.peek_token()) + " after OFF BINARY");
         c.skip_line();  // the payload starts right after this line's '\n'
         return parse_binary(data, size, size_t(c.p - data), lay, name);
     }

@@ -138,7 +138,7 @@ void assign_roles(Header& h, Fail fail) {
             if (r == Role::skip) continue;
             if (p.list) {
                 if (r == Role::x || r == Role::y || r == Role::z)
-                    fail(e.line, "vertex property " + scan::quote(p.name) +
+                    fail(e.line, "vertex property " + quoted(p.name) +
                                      " is a list, keybake needs a scalar");
                 continue;  // a colour list is nothing we know: skip it
             }
@@ -160,9 +160,9 @@ void assign_roles(Header& h, Fail fail) {
         bool found = false;
         for (Property& p : e.props) {
             if (p.name != "vertex_indices" && p.name != "vertex_index") continue;
-            if (!p.list) fail(e.line, "face property " + scan::quote(p.name) + " must be a list");
+            if (!p.list) fail(e.line, "face property " + quoted(p.name) + " must be a list");
             if (!is_integer(p.type))
-                fail(e.line, "face property " + scan::quote(p.name) + " has index type " +
+                fail(e.line, "face property " + quoted(p.name) + " has index type " +
                                  type_name(p.type) + ", an integer type is needed");
             if (found) fail(e.line, "the face element has two vertex index lists");
             found = true;
@@ -206,7 +206,7 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
         while (!text.empty() && scan::is_blank(text.back())) text.remove_suffix(1);
         if (line == 1) {
             if (text != "ply")
-                throw InputError(name + ": not a PLY file (the first line is " + scan::quote(text) +
+                throw InputError(name + ": not a PLY file (the first line is " + quoted(text) +
                                  ", expected \"ply\")");
             continue;
         }
@@ -224,8 +224,8 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
             else if (t[1] == "binary_big_endian")
                 h.format = Format::binary_be;
             else
-                fail(line, "unknown format " + scan::quote(t[1]));
-            if (t[2] != "1.0") fail(line, "unsupported PLY version " + scan::quote(t[2]));
+                fail(line, "unknown format " + quoted(t[1]));
+            if (t[2] != "1.0") fail(line, "unsupported PLY version " + quoted(t[2]));
             have_format = true;
         } else if (kw == "element") {
             if (!have_format) fail(line, "element before the format line");
@@ -234,10 +234,9 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
             el.name = std::string(t[1]);
             el.line = line;
             if (!parse_count(t[2], el.count))
-                fail(line, "element count " + scan::quote(t[2]) + " is not a whole number");
+                fail(line, "element count " + quoted(t[2]) + " is not a whole number");
             if (el.count > UINT32_MAX)
-                fail(line,
-                     "element " + scan::quote(t[1]) + " count " + str(el.count) + " is too large");
+                fail(line, "element " + quoted(t[1]) + " count " + str(el.count) + " is too large");
             int index = int(h.elements.size());
             if (el.name == "vertex" || el.name == "face") {
                 int& slot = el.name == "vertex" ? h.vertex : h.face;
@@ -253,21 +252,20 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
                 p.list = true;
                 if (t.size() != 5) fail(line, "expected \"property list COUNT_TYPE TYPE NAME\"");
                 if (!parse_type(t[2], p.count_type))
-                    fail(line, "unknown property type " + scan::quote(t[2]));
+                    fail(line, "unknown property type " + quoted(t[2]));
                 if (!is_integer(p.count_type))
-                    fail(line, "list count type " + scan::quote(t[2]) + " is not an integer type");
+                    fail(line, "list count type " + quoted(t[2]) + " is not an integer type");
                 ti = 3;
             } else if (t.size() != 3) {
                 fail(line, "expected \"property TYPE NAME\"");
             }
-            if (!parse_type(t[ti], p.type))
-                fail(line, "unknown property type " + scan::quote(t[ti]));
+            if (!parse_type(t[ti], p.type)) fail(line, "unknown property type " + quoted(t[ti]));
             p.name = std::string(t[ti + 1]);
             Element& el = h.elements.back();
             for (const Property& q : el.props)
                 if (q.name == p.name)
-                    fail(line, "element " + scan::quote(el.name) + " has two properties named " +
-                                   scan::quote(p.name));
+                    fail(line, "element " + quoted(el.name) + " has two properties named " +
+                                   quoted(p.name));
             el.props.push_back(std::move(p));
         } else if (kw == "end_header") {
             if (t.size() != 1) fail(line, "unexpected text after end_header");
@@ -275,9 +273,9 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
         } else if (h.elements.empty() && line > 2) {
             // Blender 2.4x wrote its "Created by ..." line without the comment keyword.
             warnings.push_back("Warning: " + name + ": header line " + str(line) + ": " +
-                               scan::quote(text) + " is not a PLY keyword, read as a comment");
+                               quoted(text) + " is not a PLY keyword, read as a comment");
         } else {
-            fail(line, "unknown header line " + scan::quote(text));
+            fail(line, "unknown header line " + quoted(text));
         }
     }
     if (!ended)
@@ -296,7 +294,7 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
         uint64_t rec = min_record_bytes(el, h.format);
         if (rec == 0 || el.count == 0) continue;
         if (el.count > room / rec)
-            fail(el.line, "element " + scan::quote(el.name) + " declares " + str(el.count) +
+            fail(el.line, "element " + quoted(el.name) + " declares " + str(el.count) +
                               " records of at least " + str(rec) + " bytes each, but the file " +
                               "has only " + str(body_bytes) + " bytes after the header");
         room -= el.count * rec;
@@ -328,22 +326,21 @@ struct AsciiSource {
     void end_record() {
         c.skip_blanks();
         if (!c.at_line_end())
-            fail("unexpected " + scan::quote(c.peek_token()) + " after the last property (" +
+            fail("unexpected " + quoted(c.peek_token()) + " after the last property (" +
                  str(el->props.size()) + " declared)");
     }
     void value_start(const Property& p) {
         c.skip_blanks();
-        if (c.at_line_end()) fail("the line ends before property " + scan::quote(p.name));
+        if (c.at_line_end()) fail("the line ends before property " + quoted(p.name));
     }
     int64_t read_int(Type t, const Property& p) {
         value_start(p);
         int64_t v;
         std::string_view tok = c.peek_token();
         if (!c.take_int(v))
-            fail("property " + scan::quote(p.name) + ": expected an integer, found " +
-                 scan::quote(tok));
+            fail("property " + quoted(p.name) + ": expected an integer, found " + quoted(tok));
         if (v < type_min(t) || v > type_max(t))
-            fail("property " + scan::quote(p.name) + ": " + std::string(tok) + " does not fit " +
+            fail("property " + quoted(p.name) + ": " + std::string(tok) + " does not fit " +
                  type_name(t));
         return v;
     }
@@ -353,11 +350,9 @@ struct AsciiSource {
         double v;
         std::string_view tok = c.peek_token();
         if (!c.take_double(v))
-            fail("property " + scan::quote(p.name) + ": expected a finite number, found " +
-                 scan::quote(tok));
+            fail("property " + quoted(p.name) + ": expected a finite number, found " + quoted(tok));
         if (t == Type::f32 && std::fabs(v) > FLT_MAX)
-            fail("property " + scan::quote(p.name) + ": " + std::string(tok) +
-                 " does not fit float");
+            fail("property " + quoted(p.name) + ": " + std::string(tok) + " does not fit float");
         return v;
     }
     void skip_value(Type t, const Property& p) {
@@ -369,21 +364,20 @@ struct AsciiSource {
         double v;
         std::string_view tok = c.peek_token();
         if (!c.take_double(v, false))
-            fail("property " + scan::quote(p.name) + ": expected a number, found " +
-                 scan::quote(tok));
+            fail("property " + quoted(p.name) + ": expected a number, found " + quoted(tok));
     }
     void skip(const Property& p) {
         if (!p.list) return skip_value(p.type, p);
         int64_t n = read_int(p.count_type, p);
         if (n < 0)
-            fail("property " + scan::quote(p.name) + ": negative list length " + std::to_string(n));
+            fail("property " + quoted(p.name) + ": negative list length " + std::to_string(n));
         for (int64_t i = 0; i < n; ++i) skip_value(p.type, p);
     }
     void finish() {
         c.skip_space();
         if (!c.at_end())
             throw InputError(name + ": line " + str(c.line) + ": unexpected " +
-                             scan::quote(c.peek_token()) + " after the last element");
+                             quoted(c.peek_token()) + " after the last element");
     }
 };
 
@@ -439,7 +433,7 @@ struct BinarySource {
         pos += type_size(t);
         double v = t == Type::f32 ? double(scan::load<float>(q, big_endian))
                                   : scan::load<double>(q, big_endian);
-        if (!std::isfinite(v)) fail("property " + scan::quote(p.name) + " is not a finite number");
+        if (!std::isfinite(v)) fail("property " + quoted(p.name) + " is not a finite number");
         return v;
     }
     void skip(const Property& p) {
@@ -450,11 +444,11 @@ struct BinarySource {
         }
         int64_t n = read_int(p.count_type, p);
         if (n < 0)
-            fail("property " + scan::quote(p.name) + ": negative list length " + std::to_string(n));
+            fail("property " + quoted(p.name) + ": negative list length " + std::to_string(n));
         uint64_t item = type_size(p.type);
         mark = pos;
         if (uint64_t(n) > (size - pos) / item)
-            fail("property " + scan::quote(p.name) + ": list of " + str(uint64_t(n)) +
+            fail("property " + quoted(p.name) + ": list of " + str(uint64_t(n)) +
                  " items is truncated (file ends)");
         pos += size_t(n) * item;
     }

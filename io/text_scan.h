@@ -12,6 +12,8 @@
 #include <string_view>
 #include <utility>
 
+#include "core/quote.h"
+
 namespace kb::scan {
 
 inline bool is_blank(char c) {
@@ -19,29 +21,6 @@ inline bool is_blank(char c) {
 }
 inline bool is_space(char c) {
     return is_blank(c) || c == '\n';
-}
-
-// A token as it should appear in an error message: quoted, at most 32 characters, bytes
-// that are not printable ASCII written as \xNN.
-inline std::string quote(std::string_view token) {
-    static const char hex[] = "0123456789abcdef";
-    std::string s = "\"";
-    size_t n = 0;
-    for (char ch : token) {
-        if (++n > 32) {
-            s += "...";
-            break;
-        }
-        auto c = static_cast<unsigned char>(ch);
-        if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
-            s += ch;
-        } else {
-            s += "\\x";
-            s += hex[c >> 4];
-            s += hex[c & 15];
-        }
-    }
-    return s + "\"";
 }
 
 // Walks a text buffer token by token. `hash_comments`: '#' starts a comment that runs to

@@ -54,51 +54,32 @@ endif()
 message(STATUS "keybake render: OSMesa + OpenImageIO ${OpenImageIO_VERSION}")
 
 # keybake_render: the renderer's code, position independent so it can go into the plugin.
-# It names no core library: the plugin links its own PIC copy of core (below), the tests link
-# keybake_lib. render_bench.cpp is here too: `keybake bench` runs it through the plugin.
+# render_bench.cpp is here too: `keybake bench` runs it through the plugin.
 file(GLOB KB_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER KB_RENDER_SOURCES EXCLUDE REGEX "/render_plugin\\.cpp$")
+list(FILTER KB_RENDER_SOURCES EXCLUDE REGEX "/(plugin_entry|plugin_loader)\\.cpp$")
 add_library(keybake_render STATIC ${KB_RENDER_SOURCES})
-set_target_properties(keybake_render PROPERTIES POSITION_INDEPENDENT_CODE ON
-                                                CXX_VISIBILITY_PRESET hidden)
-target_include_directories(keybake_render PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_options(keybake_render PRIVATE ${KB_WARNINGS})
-target_link_libraries(keybake_render PUBLIC ${KB_OSMESA_TARGET} ${KB_OIIO_TARGET} Threads::Threads)
+kb_library(keybake_render)
+target_link_libraries(keybake_render PUBLIC keybake_io ${KB_OSMESA_TARGET} ${KB_OIIO_TARGET})
 
-# The plugin keybake loads for `keybake render` only (cli/render_command.cpp): OSMesa pulls in
+# The plugin keybake loads for `keybake render` only (render/plugin_loader.cpp): OSMesa pulls in
 # LLVM and OpenImageIO some 250 codec libraries; linked into keybake itself they would cost
-# every bake and info over a second and 180 MB before it starts. It carries the parts of
-# core/ and io/ the renderer calls, compiled position independent.
-add_library(keybake_render_core STATIC ${KB_CORE_SOURCES} ${CMAKE_SOURCE_DIR}/io/atomic_file.cpp
-                                       ${CMAKE_SOURCE_DIR}/io/frame_pattern.cpp)
-set_target_properties(keybake_render_core PROPERTIES POSITION_INDEPENDENT_CODE ON
-                                                     CXX_VISIBILITY_PRESET hidden)
-target_include_directories(keybake_render_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(keybake_render_core PUBLIC Threads::Threads)
-add_library(keybake-render MODULE ${CMAKE_CURRENT_SOURCE_DIR}/render_plugin.cpp)
-set_target_properties(keybake-render PROPERTIES PREFIX "" SUFFIX ".so"
-                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+# every bake and info over a second and 180 MB before it starts. It links the same (position
+# independent) core/ and io/ libraries as the binary.
+add_library(keybake-render MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugin_entry.cpp)
+set_target_properties(keybake-render PROPERTIES PREFIX "" SUFFIX ".so" CXX_VISIBILITY_PRESET hidden)
 target_compile_options(keybake-render PRIVATE ${KB_WARNINGS})
-target_link_libraries(keybake-render PRIVATE keybake_render keybake_render_core)
+target_link_libraries(keybake-render PRIVATE keybake_render)
+target_link_options(keybake-render PRIVATE -Wl,--as-needed)
 # Every symbol resolved at link time, not at dlopen. Not under sanitizers: their runtime is
 # linked into the executable only, and the plugin's instrumentation calls resolve to it.
 if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   target_link_options(keybake-render PRIVATE -Wl,--no-undefined)
 endif()
-install(TARGETS keybake-render LIBRARY DESTINATION lib/keybake)
+install(TARGETS keybake-render LIBRARY DESTINATION lib/keybake)  # where plugin_loader.cpp looks
 
-target_sources(keybake PRIVATE ${CMAKE_SOURCE_DIR}/cli/render_command.cpp
-                               ${CMAKE_SOURCE_DIR}/cli/render_plugin.cpp)
-target_link_libraries(keybake PRIVATE ${CMAKE_DL_LIBS})
-target_compile_definitions(keybake PRIVATE KEYBAKE_HAS_RENDER)
-add_dependencies(keybake keybake-render)
-
-if(TARGET keybake_tests)
-  file(GLOB KB_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/render/*_test.cpp)
-  target_sources(keybake_tests PRIVATE ${KB_RENDER_TESTS})
-  target_link_libraries(keybake_tests PRIVATE keybake_render)
-  target_compile_definitions(keybake_tests PRIVATE KEYBAKE_HAS_RENDER)
-  # Rendering tests write their failed images (actual + difference) here for a person.
-  set_source_files_properties(${KB_RENDER_TESTS} PROPERTIES COMPILE_DEFINITIONS
-    "KEYBAKE_RENDER_ARTIFACTS=\"${CMAKE_BINARY_DIR}/render-test-artifacts\"")
-endif()
+# The host side: finds and opens the plugin (keybake render, keybake bench). Users of it get
+# KEYBAKE_HAS_RENDER.
+add_library(keybake_render_loader STATIC ${CMAKE_CURRENT_SOURCE_DIR}/plugin_loader.cpp)
+kb_library(keybake_render_loader)
+target_link_libraries(keybake_render_loader PUBLIC keybake_core PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(keybake_render_loader PUBLIC KEYBAKE_HAS_RENDER)

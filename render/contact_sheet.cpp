@@ -46,10 +46,8 @@ Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh&
     MeshRenderer renderer(gl, mesh, s.cell_width, s.cell_height, s.samples);
     Image cell;
     for (int k = 0; k < p; ++k) {
-        const float* colors = poses.blends_colors() ? poses.colors[k].data()
-                              : poses.has_colors()  ? poses.colors[0].data()
-                                                    : nullptr;
-        renderer.render(poses.positions[k].data(), colors, camera, style, cell);
+        renderer.render(poses.positions[k].data(), poses.key_colors(size_t(k)), camera, style,
+                        cell);
         int x0 = layout.cell_x(k, s.cell_width), y0 = layout.cell_y(k, s.cell_height);
         for (int y = 0; y < s.cell_height; ++y)
             std::memcpy(sheet.at(x0, y0 + y), cell.at(0, y), size_t(s.cell_width) * 4);

@@ -1,4 +1,4 @@
-#include "render/frame_writers.h"
+#include "render/frame_encoders.h"
 
 #include <algorithm>
 #include <chrono>
@@ -117,7 +117,7 @@ private:
     std::vector<std::thread> workers_;  // last: started after everything they use exists
 };
 
-class PngWriter final : public FrameWriter {
+class PngWriter final : public FrameEncoder {
 public:
     PngWriter(std::function<std::string(int64_t)> name_of, bool alpha, const PngSettings& settings,
               int threads)
@@ -155,7 +155,7 @@ private:
     EncodeQueue queue_;  // last: its workers use the members above
 };
 
-class GifWriter final : public FrameWriter {
+class GifWriter final : public FrameEncoder {
 public:
     GifWriter(const std::string& path, double fps)
         : gif_(path, fps), queue_(1, 2, [this](int64_t, Image& image) { gif_.append(image); }) {}
@@ -172,6 +172,9 @@ public:
         return done_ ? std::vector<std::string>{gif_.path()} : std::vector<std::string>{};
     }
     double encode_seconds() const override { return queue_.seconds(); }
+    std::vector<std::string> warnings() const override {
+        return done_ ? gif_.warnings() : std::vector<std::string>{};
+    }
 
 private:
     GifFile gif_;
@@ -181,13 +184,14 @@ private:
 
 }  // namespace
 
-std::unique_ptr<FrameWriter> make_png_writer(std::function<std::string(int64_t)> name_of,
-                                             bool alpha, const PngSettings& settings, int threads) {
+std::unique_ptr<FrameEncoder> make_png_encoder(std::function<std::string(int64_t)> name_of,
+                                               bool alpha, const PngSettings& settings,
+                                               int threads) {
     if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
     return std::make_unique<PngWriter>(std::move(name_of), alpha, settings, threads);
 }
 
-std::unique_ptr<FrameWriter> make_gif_writer(const std::string& path, double fps) {
+std::unique_ptr<FrameEncoder> make_gif_encoder(const std::string& path, double fps) {
     return std::make_unique<GifWriter>(path, fps);
 }
 

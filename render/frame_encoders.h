@@ -12,9 +12,9 @@
 
 namespace kb {
 
-class FrameWriter {
+class FrameEncoder {
 public:
-    virtual ~FrameWriter() = default;
+    virtual ~FrameEncoder() = default;
     // Queues the frame and returns; waits only while the queue is full. Rethrows the
     // first error a worker hit (the frames written before it stay, complete).
     virtual void submit(int64_t frame, Image&& image) = 0;
@@ -29,14 +29,18 @@ public:
     virtual std::vector<std::string> outputs() const = 0;
     // Seconds spent encoding and writing, summed over the workers.
     virtual double encode_seconds() const = 0;
+    // After finish(): what the files show differently from the frames submitted, for the
+    // user (a GIF above 50 fps drops frames).
+    virtual std::vector<std::string> warnings() const { return {}; }
 };
 
 // One PNG per frame, named by `name_of(frame)`, encoded by `threads` workers (<= 0: one per
 // hardware thread). alpha: write RGBA, else RGB.
-std::unique_ptr<FrameWriter> make_png_writer(std::function<std::string(int64_t)> name_of,
-                                             bool alpha, const PngSettings& settings, int threads);
+std::unique_ptr<FrameEncoder> make_png_encoder(std::function<std::string(int64_t)> name_of,
+                                               bool alpha, const PngSettings& settings,
+                                               int threads);
 
 // All frames as one looping GIF at `fps`, encoded on one worker thread in frame order.
-std::unique_ptr<FrameWriter> make_gif_writer(const std::string& path, double fps);
+std::unique_ptr<FrameEncoder> make_gif_encoder(const std::string& path, double fps);
 
 }  // namespace kb

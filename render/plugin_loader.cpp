@@ -1,4 +1,4 @@
-#include "cli/render_plugin.h"
+#include "render/plugin_loader.h"
 
 #include <dlfcn.h>
 #include <malloc.h>

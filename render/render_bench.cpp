@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "bench/timing.h"
 #include "core/bake.h"
 #include "core/normals.h"
+#include "core/stopwatch.h"
 #include "core/timeline.h"
 #include "render/gl_context.h"
 #include "render/gl_scene.h"
@@ -15,13 +15,6 @@
 #include "render/render_sink.h"
 
 namespace kb {
-
-namespace {
-
-using bench::best_seconds;
-using bench::seconds_since;
-
-}  // namespace
 
 RenderBenchResult run_render_bench(const RenderBenchJob& job) {
     const PoseSet& poses = *job.poses;
@@ -35,10 +28,8 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
     FrameRange range{0, std::min<int64_t>(job.frames, timeline.frame_count())};
     ViewSettings view;
     DrawStyle style;
-    auto weights_of = [&](int64_t f) {
-        return scheme_weights(Scheme::bezier2, timeline.key_times, timeline.frame_time(f));
-    };
-    Bounds bounds = bounds_over_frames(*job.backend, poses, range, weights_of);
+    BakeContext bake_context{poses, timeline, Scheme::bezier2, range};
+    Bounds bounds = bounds_over_frames(*job.backend, bake_context, range);
     Framing framing = frame_bounds(bounds, view, double(job.width) / job.height, false);
     Camera camera = camera_for(framing, view, 0);
 
@@ -57,9 +48,8 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
             normals.push_back(vertex_normals(p.data(), mesh.vertex_count, mesh.triangles));
         auto draw = [&](int64_t f) {
             size_t k = size_t(f) % poses.keyframe_count();
-            const float* colors =
-                poses.blends_colors() ? poses.colors[k].data() : poses.colors[0].data();
-            scene.draw(poses.positions[k].data(), normals[k].data(), colors, camera, style);
+            scene.draw(poses.positions[k].data(), normals[k].data(), poses.key_colors(k), camera,
+                       style);
             scene.read(image, false);
         };
         for (int64_t f = 0; f < 3; ++f) draw(f);  // warm up: shaders compiled, buffers made
@@ -82,19 +72,19 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
         GlThread gl;
         MeshRenderer renderer(gl, mesh, job.width, job.height, job.samples);
         std::string dir = job.dir;
-        auto writer = make_png_writer(
+        auto encoder = make_png_encoder(
             [dir](int64_t f) {
                 char name[32];
                 std::snprintf(name, sizeof name, "/frame_%04lld.png", (long long)f);
                 return dir + name;
             },
             false, job.png, 0);
-        RenderSink sink(renderer, framing, view, style, *writer);
+        RenderSink sink(renderer, framing, view, style, *encoder);
         auto t = std::chrono::steady_clock::now();
-        bake(BakeContext{poses, timeline, Scheme::bezier2, range}, *job.backend, sink);
+        bake(bake_context, *job.backend, sink);
         result.pipeline_fps = double(range.count()) / seconds_since(t);
         result.render_seconds = sink.render_seconds();
-        result.encode_seconds = writer->encode_seconds();
+        result.encode_seconds = encoder->encode_seconds();
     }
     std::filesystem::remove_all(job.dir);
     return result;

@@ -1,8 +1,9 @@
 #pragma once
-// The renderer's rows of `keybake bench` (SPEC §10): frames/s of the whole render pipeline
-// as `keybake render` runs it (blend, normals, draw, read back, PNG encoded on workers,
-// atomic files) next to a bare OSMesa draw-and-read loop of the same triangles at the same
-// size, measured back to back in one process, and PNG encoding alone. Runs in the plugin.
+// The renderer's rows of `keybake bench` (targets: docs/performance.md#targets): frames/s of
+// the whole render pipeline as `keybake render` runs it (blend, normals, draw, read back, PNG
+// encoded on workers, atomic files) next to a bare OSMesa draw-and-read loop of the same
+// triangles at the same size, measured back to back in one process, and PNG encoding alone.
+// Runs in the plugin.
 #include <string>
 
 #include "core/backend.h"

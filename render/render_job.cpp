@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/stopwatch.h"
+
 #include "core/bake.h"
 #include "core/error.h"
-#include "render/frame_writers.h"
+#include "render/frame_encoders.h"
 #include "render/gl_thread.h"
 #include "render/render_sink.h"
 
@@ -14,25 +16,31 @@ namespace kb {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+std::unique_ptr<FrameEncoder> png_encoder(const RenderJob& job) {
+    std::function<std::string(int64_t)> name_of;
+    if (job.pattern)
+        name_of = [pattern = *job.pattern](int64_t f) { return pattern.format(f); };
+    else
+        name_of = [path = job.output_path](int64_t) { return path; };
+    return make_png_encoder(std::move(name_of), job.style.transparent, job.png, job.encode_threads);
 }
 
-std::unique_ptr<FrameWriter> writer_for(const RenderJob& job) {
-    bool alpha = job.style.transparent;
-    switch (job.output) {
-        case RenderJob::Output::gif:
-            return make_gif_writer(job.output_path, job.timeline->fps);
-        case RenderJob::Output::png_single:
-            return make_png_writer([path = job.output_path](int64_t) { return path; }, alpha,
-                                   job.png, job.encode_threads);
-        case RenderJob::Output::png_pattern:
-            return make_png_writer([pattern = job.pattern](int64_t f) { return pattern.format(f); },
-                                   alpha, job.png, job.encode_threads);
-        case RenderJob::Output::none:
-            break;
-    }
-    return nullptr;
+std::unique_ptr<FrameEncoder> gif_encoder(const RenderJob& job) {
+    return make_gif_encoder(job.output_path, job.timeline->fps);
+}
+
+// The encoder of each render output in io/output_formats.cpp, by the row's name.
+struct EncoderRow {
+    const char* format;
+    std::unique_ptr<FrameEncoder> (*make)(const RenderJob& job);
+};
+const EncoderRow kEncoders[] = {{"png", png_encoder}, {"gif", gif_encoder}};
+
+std::unique_ptr<FrameEncoder> encoder_for(const RenderJob& job) {
+    if (job.format.empty()) return nullptr;
+    for (const EncoderRow& row : kEncoders)
+        if (job.format == row.format) return row.make(job);
+    throw UnavailableError("keybake render: this renderer cannot write " + job.format + " files");
 }
 
 }  // namespace
@@ -49,34 +57,36 @@ RenderReport run_render_job(const RenderJob& job) {
 
     const bool fixed_pose = job.pose >= 0, fixed_time = !std::isnan(job.time);
     const int64_t count = timeline.frame_count();
-    auto time_of = [&](int64_t f) {
-        if (fixed_pose) return timeline.key_times[size_t(job.pose)];
-        if (fixed_time) return job.time;
-        if (job.turntable > 0 && !job.animate) return timeline.key_times.front();
-        return timeline.frame_time(job.turntable > 0 ? f % count : f);
-    };
-    auto weights_of = [&](int64_t f) {
-        if (fixed_pose) return std::vector<KeyWeight>{{uint32_t(job.pose), 1.0}};
-        if ((job.turntable > 0 || job.still) && !job.animate && !fixed_time)
-            return std::vector<KeyWeight>{{0, 1.0}};
-        return scheme_weights(job.scheme, timeline.key_times, time_of(f));
-    };
+    // A sequence is the timeline's frames. A turntable or a still shows a fixed pose
+    // (keyframe `pose`, the frame at `time`, or keyframe 0) or, with animate, the animation
+    // looping while the camera orbits.
+    BakeContext context{poses, timeline, job.scheme, job.range};
+    if (job.turntable > 0 || job.still)
+        context.frame_at = [&, fixed_pose, fixed_time, count](int64_t f) -> FrameWeights {
+            if (fixed_pose)
+                return {timeline.key_times[size_t(job.pose)], {{uint32_t(job.pose), 1.0}}};
+            if (fixed_time)
+                return {job.time, scheme_weights(job.scheme, timeline.key_times, job.time)};
+            if (!job.animate) return {timeline.key_times.front(), {{0, 1.0}}};
+            double t = timeline.frame_time(f % count);
+            return {t, scheme_weights(job.scheme, timeline.key_times, t)};
+        };
 
     RenderMesh mesh = prepare_render_mesh(poses);
     report.triangles = mesh.triangles.size() / 3;
     if (mesh.triangles.empty())
         report.warnings.push_back("the poses have no faces: nothing to draw");
 
-    std::unique_ptr<FrameWriter> writer = writer_for(job);
+    std::unique_ptr<FrameEncoder> encoder = encoder_for(job);
     try {
-        if (writer) {
+        if (encoder) {
             auto start = std::chrono::steady_clock::now();
             // Framed on every frame of the sequence (or orbit), not only on those of
             // --frames: jobs of a farm split then render exactly the frames one run would.
             FrameRange all = job.still           ? job.range
                              : job.turntable > 0 ? FrameRange{0, job.turntable}
                                                  : FrameRange{0, count};
-            Bounds bounds = bounds_over_frames(*job.backend, poses, all, weights_of, job.cancel);
+            Bounds bounds = bounds_over_frames(*job.backend, context, all, job.cancel);
             Framing framing =
                 frame_bounds(bounds, job.view, double(job.width) / job.height, job.turntable > 0);
             report.bounds_seconds = seconds_since(start);
@@ -97,19 +107,16 @@ RenderReport run_render_job(const RenderJob& job) {
 
             MeshRenderer renderer(gl, mesh, job.width, job.height, job.samples);
             report.samples = renderer.samples();
-            RenderSink sink(renderer, framing, job.view, job.style, *writer, job.turntable);
+            RenderSink sink(renderer, framing, job.view, job.style, *encoder, job.turntable);
             BakeHooks hooks;
             hooks.cancel = job.cancel;
             hooks.progress = job.progress;
-            BakeTimings timings =
-                job.turntable > 0 || job.still
-                    ? drive_frames(poses, *job.backend, sink, job.range, weights_of, time_of, hooks)
-                    : bake(BakeContext{poses, timeline, job.scheme, job.range}, *job.backend, sink,
-                           hooks);
+            BakeTimings timings = bake(context, *job.backend, sink, hooks);
             report.blend_seconds = timings.blend;
             report.render_seconds = sink.render_seconds();
-            report.encode_seconds = writer->encode_seconds();
-            report.outputs = writer->outputs();
+            report.encode_seconds = encoder->encode_seconds();
+            report.outputs = encoder->outputs();
+            for (std::string& w : encoder->warnings()) report.warnings.push_back(std::move(w));
         }
         if (!job.contact_sheet.empty()) {
             auto start = std::chrono::steady_clock::now();
@@ -125,9 +132,9 @@ RenderReport run_render_job(const RenderJob& job) {
         }
     } catch (const Cancelled& c) {
         report.cancelled = c.signal;
-        if (writer) {
-            writer->abandon();  // queued frames are dropped, none is left half-written
-            report.outputs = writer->outputs();
+        if (encoder) {
+            encoder->abandon();  // queued frames are dropped, none is left half-written
+            report.outputs = encoder->outputs();
         }
         return report;
     }

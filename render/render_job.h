@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,9 +47,11 @@ struct RenderJob {
     DrawStyle style;
     ViewSettings view;
 
-    enum class Output { none, png_pattern, png_single, gif } output = Output::none;
-    FramePattern pattern;     // png_pattern
-    std::string output_path;  // png_single, gif
+    // The -o output: `format` is its row name in io/output_formats.cpp ("png", "gif"), empty
+    // for none (a contact sheet only); `pattern` is set for one file per frame.
+    std::string format;
+    std::optional<FramePattern> pattern;
+    std::string output_path;
     PngSettings png;
     int encode_threads = 0;  // <= 0: one per hardware thread
 

@@ -11,7 +11,7 @@
 #include "core/bake.h"
 #include "core/frame_sink.h"
 #include "render/camera.h"
-#include "render/frame_writers.h"
+#include "render/frame_encoders.h"
 #include "render/mesh_renderer.h"
 
 namespace kb {
@@ -20,11 +20,11 @@ class RenderSink final : public FrameSink {
 public:
     // orbit_frames > 0: a turntable, frame i seen from the azimuth + 360° i / orbit_frames.
     RenderSink(MeshRenderer& renderer, const Framing& framing, const ViewSettings& view,
-               const DrawStyle& style, FrameWriter& writer, int64_t orbit_frames = 0);
+               const DrawStyle& style, FrameEncoder& encoder, int64_t orbit_frames = 0);
 
     void write_frame(const Frame& frame) override;
-    void finish() override { writer_.finish(); }
-    std::vector<std::string> outputs() const override { return writer_.outputs(); }
+    void finish() override { encoder_.finish(); }
+    std::vector<std::string> outputs() const override { return encoder_.outputs(); }
 
     double render_seconds() const { return render_seconds_; }  // normals + draw + read back
 
@@ -33,23 +33,15 @@ private:
     Framing framing_;
     ViewSettings view_;
     DrawStyle style_;
-    FrameWriter& writer_;
+    FrameEncoder& encoder_;
     int64_t orbit_frames_;
     double render_seconds_ = 0;
 };
 
-// The bounds of all the frames whose weights `weights_of` gives for f in [range): each is
-// blended with the backend (cheap next to drawing it) so the camera can be framed once.
-// Consecutive frames with equal weights are blended once.
-Bounds bounds_over_frames(Backend& backend, const PoseSet& poses, FrameRange range,
-                          const std::function<std::vector<KeyWeight>(int64_t)>& weights_of,
+// The bounds of frames [range) of `context` (frame_weights), each blended with the backend
+// (cheap next to drawing it) so the camera can be framed once. Consecutive frames with equal
+// weights are blended once.
+Bounds bounds_over_frames(Backend& backend, const BakeContext& context, FrameRange range,
                           const std::atomic<int>* cancel = nullptr);
-
-// Drives a sink through frames [range) whose weights (and times) are given per frame,
-// for turntables: a fixed pose is blended once, an animation blended per frame. Throws
-// Cancelled when `cancel` becomes non-zero.
-BakeTimings drive_frames(const PoseSet& poses, Backend& backend, FrameSink& sink, FrameRange range,
-                         const std::function<std::vector<KeyWeight>(int64_t)>& weights_of,
-                         const std::function<double(int64_t)>& time_of, const BakeHooks& hooks);
 
 }  // namespace kb

@@ -2,8 +2,9 @@
 # On a machine with an NVIDIA GPU: builds keybake with the CUDA backend (KEYBAKE_CUDA=ON),
 # runs the whole test suite with the GPU tests required (KEYBAKE_REQUIRE_GPU=1: a GPU test
 # that cannot find a device fails instead of skipping), times the blend kernel against a
-# device-to-device copy (SPEC §10), counts the host<->device transfers of a bake, and
-# measures end-to-end frames/s of a bake to per-frame PLY files on the GPU and the CPU.
+# device-to-device copy (the target: docs/performance.md#targets), counts the host<->device
+# transfers of a bake, and measures end-to-end frames/s of a bake to per-frame PLY files on
+# the GPU and the CPU.
 # Finishes in a few minutes (the build is most of it). Exit status: 0 when every step
 # passed; the benchmark numbers are reported, not judged, except "keyframes uploaded once".
 #

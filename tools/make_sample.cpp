@@ -14,14 +14,14 @@
 #include <vector>
 
 #include "core/mesh.h"
-#include "tests/support/blender_ply.h"
-#include "tests/support/figure.h"
+#include "samples/figure/blender_ply.h"
+#include "samples/figure/figure.h"
 
 namespace {
 
 struct Options {
     std::string out_dir;
-    kb::test::FigureOptions figure;
+    kb::FigureOptions figure;
 };
 
 const char* kUsage =
@@ -56,8 +56,8 @@ Options parse_options(int argc, char** argv) {
             std::string m = next ? next : "";
             if (m != "wave" && m != "walk")
                 throw std::invalid_argument("--motion expects wave or walk, got '" + m + "'");
-            o.figure.motion = m == "wave" ? kb::test::FigureOptions::Motion::wave
-                                          : kb::test::FigureOptions::Motion::walk;
+            o.figure.motion =
+                m == "wave" ? kb::FigureOptions::Motion::wave : kb::FigureOptions::Motion::walk;
             ++i;
         } else if (a == "--z-up") {
             o.figure.z_up = true;
@@ -96,17 +96,15 @@ int main(int argc, char** argv) {
     }
     try {
         std::filesystem::create_directories(o.out_dir);
-        const std::vector<kb::Mesh> poses = kb::test::make_figure_poses(o.figure);
-        const char* motion =
-            o.figure.motion == kb::test::FigureOptions::Motion::wave ? "wave" : "walk";
+        const std::vector<kb::Mesh> poses = kb::make_figure_poses(o.figure);
+        const char* motion = o.figure.motion == kb::FigureOptions::Motion::wave ? "wave" : "walk";
         // Zero-padded to at least two digits so that plain and natural sort agree.
         const int digits = std::max(2, int(std::to_string(poses.size()).size()));
         for (size_t k = 0; k < poses.size(); ++k) {
             std::string number = std::to_string(k + 1);
             std::string name = std::string(motion) + "_" +
                                std::string(size_t(digits) - number.size(), '0') + number + ".ply";
-            kb::test::write_blender_ply((std::filesystem::path(o.out_dir) / name).string(),
-                                        poses[k]);
+            kb::write_blender_ply((std::filesystem::path(o.out_dir) / name).string(), poses[k]);
         }
         std::printf("%zu poses, %zu vertices, %zu faces -> %s\n", poses.size(),
                     poses[0].vertex_count(), poses[0].face_count(), o.out_dir.c_str());

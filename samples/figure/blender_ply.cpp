@@ -1,4 +1,4 @@
-#include "tests/support/blender_ply.h"
+#include "samples/figure/blender_ply.h"
 
 #include <bit>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace kb::test {
+namespace kb {
 
 namespace {
 
@@ -103,4 +103,4 @@ void write_blender_ply(const std::string& path, const kb::Mesh& mesh) {
     if (!out) throw std::runtime_error(path + ": write failed");
 }
 
-}  // namespace kb::test
+}  // namespace kb

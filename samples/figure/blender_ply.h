@@ -7,10 +7,10 @@
 
 #include "core/mesh.h"
 
-namespace kb::test {
+namespace kb {
 
 // Throws std::runtime_error naming the path (cannot open, write failed, a face over 255
 // corners).
 void write_blender_ply(const std::string& path, const kb::Mesh& mesh);
 
-}  // namespace kb::test
+}  // namespace kb

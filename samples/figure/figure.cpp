@@ -1,4 +1,4 @@
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 
 #include <algorithm>
 #include <array>
@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-namespace kb::test {
+namespace kb {
 namespace {
 
 // ---------------------------------------------------------------- small linear algebra
@@ -665,4 +665,4 @@ std::vector<kb::Mesh> make_figure_poses(const FigureOptions& options) {
     return poses;
 }
 
-}  // namespace kb::test
+}  // namespace kb

@@ -7,7 +7,7 @@
 
 #include "core/mesh.h"
 
-namespace kb::test {
+namespace kb {
 
 struct FigureOptions {
     int keyframes = 11;             // number of poses
@@ -26,4 +26,4 @@ struct FigureOptions {
 // when keyframes < 1.
 std::vector<kb::Mesh> make_figure_poses(const FigureOptions& options);
 
-}  // namespace kb::test
+}  // namespace kb

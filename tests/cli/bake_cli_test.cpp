@@ -1,5 +1,5 @@
 // End to end: the keybake binary on a generated character, checked against a float64
-// evaluation of SPEC §3-4.
+// evaluation of the frame times and schemes of docs/schemes.md (#time, #the-schemes).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "core/schemes.h"
 #include "core/timeline.h"
 #include "io/mesh_reader.h"
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {
@@ -28,10 +28,10 @@ const PoseDir& figure_dir() {
     static PoseDir d = [] {
         PoseDir p;
         p.dir = test::scratch_dir("cli_figure");
-        test::FigureOptions o;
+        FigureOptions o;
         o.keyframes = 11;
         o.target_vertices = 1500;
-        p.poses = test::make_figure_poses(o);
+        p.poses = make_figure_poses(o);
         for (size_t k = 0; k < p.poses.size(); ++k)
             test::write_test_ply(p.dir + "/pose_" + std::to_string(k + 1) + ".ply", p.poses[k]);
         return p;
@@ -91,9 +91,7 @@ TEST_P(BakeEveryScheme, EveryFrameEqualsTheFloat64Evaluation) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Schemes, BakeEveryScheme,
-                         ::testing::Values("bezier2", "bezier2-through", "bezier", "linear",
-                                           "catmull-rom", "bspline"),
+INSTANTIATE_TEST_SUITE_P(Schemes, BakeEveryScheme, ::testing::ValuesIn(scheme_names()),
                          [](const auto& param_info) {
                              std::string n = param_info.param;
                              for (char& c : n)
@@ -162,10 +160,10 @@ TEST(BakeCli, ExplicitTimesFromFlagAndFile) {
 
 TEST(BakeCli, PeakMemoryDoesNotGrowWithFrameCount) {
     std::string dir = test::scratch_dir("cli_memory");
-    test::FigureOptions o;
+    FigureOptions o;
     o.keyframes = 5;
     o.target_vertices = 100000;
-    auto poses = test::make_figure_poses(o);
+    auto poses = make_figure_poses(o);
     for (size_t k = 0; k < poses.size(); ++k)
         test::write_test_ply(dir + "/k" + std::to_string(k) + ".ply", poses[k]);
     std::vector<std::string> in;

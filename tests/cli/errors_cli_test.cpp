@@ -1,4 +1,5 @@
-// Exit codes and messages (SPEC §6): 2 bad usage or input, 3 unavailable, 1 other failure.
+// Exit codes and messages (docs/usage.md#exit-codes): 2 bad usage or input, 3 unavailable,
+// 1 other failure.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

@@ -1,4 +1,4 @@
-// Hostile input through the keybake binary (issue #6): every class of the shared hostile
+// Hostile input through the keybake binary (docs/reliability.md): every class of the shared hostile
 // corpus (files that break OpenMesh 9's readers; not part of this repository), reproduced
 // by files written here, and the other malformed inputs a pipeline meets. Each refused
 // input must give exit 2 and one message that names the file, the place (line or byte
@@ -36,7 +36,7 @@ TEST_P(RefusedInput, ExitTwoNamesFileAndPlaceWritesNothingAndStaysSmall) {
     std::string starts = c.starts.empty() && !c.file.empty() ? path + ": " : c.starts;
 
     const std::string out = dir + "/out";
-    for (const std::string& output : {out + "/f_%04d.ply", out + "/anim.glb", out + "/anim.pc2"}) {
+    for (const std::string& output : test::every_bake_output(out)) {
         std::vector<std::string> args = {"bake", dir + "/k0.ply"};
         args.push_back(c.file.empty() ? dir + "/k1.ply" : path);
         args.push_back(dir + "/k2.ply");
@@ -112,7 +112,8 @@ std::vector<Refused> pose_set_cases() {
     return v;
 }
 
-// Timing options (SPEC §3). The files are fine; the message names the option.
+// Timing options (docs/schemes.md#timing-errors). The files are fine; the message names the
+// option.
 std::vector<Refused> timing_cases() {
     std::vector<Refused> v;
     auto add = [&](const std::string& name, std::vector<std::string> args,
@@ -197,9 +198,9 @@ TEST_F(HostileCli, EmptyDirectory) {
 TEST_F(HostileCli, PosesWithoutVertices) {
     std::string e = dir_ + "/empty.ply";
     test::write_file(e, ascii_ply("", "", "0", "0"));
-    for (const char* out : {"/out/f_%d.ply", "/out/anim.pc2", "/out/anim.glb", "/out/f_%d.obj"}) {
-        std::vector<std::string> args = {"bake",     e,           e,   e,          "-o",
-                                         dir_ + out, "--threads", "2", "--device", "cpu"};
+    for (const std::string& out : test::every_bake_output(dir_ + "/out")) {
+        std::vector<std::string> args = {"bake", e,           e,   e,          "-o",
+                                         out,    "--threads", "2", "--device", "cpu"};
         expect_refused(run_bounded(args), e + ": ", {"no vertices"}, out);
     }
     expect_refused(run_bounded(bake({e, pose(1)})), e + ": ", {"no vertices"}, "then a pose");
@@ -417,7 +418,8 @@ TEST_F(HostileCli, OutOfRangeColoursAreClamped) {
     EXPECT_EQ(m.colors[8], 1.0f);
 }
 
-// Colours in some poses only: pose 0's are used for every frame, with a warning (SPEC §5).
+// Colours in some poses only: pose 0's are used for every frame, with a warning
+// (docs/input.md#across-poses).
 TEST_F(HostileCli, ColoursInSomePosesOnlyWarnAndUsePoseZeros) {
     Mesh coloured = tetra_mesh(1.1f);
     coloured.colors.assign(16, 0.5f);

@@ -1,5 +1,5 @@
-// Hostile PLY files through the keybake binary (issue #6): the classes P1-P6 of the shared
-// hostile corpus (files that break OpenMesh 9's readers; not part of this repository)
+// Hostile PLY files through the keybake binary (docs/reliability.md): the classes P1-P6 of the
+// shared hostile corpus (files that break OpenMesh 9's readers; not part of this repository)
 // reproduced by generated files, bad counts, list lengths, indices, numbers and
 // truncations. The test itself: tests/cli/hostile_cli_test.cpp.
 #include <gtest/gtest.h>

@@ -1,9 +1,10 @@
-// Output safety through the keybake binary (SPEC §6, issue #6): an output directory that
-// cannot be created, a read-only one, a full disk and a failing write each give exit 1, a
-// message naming the file and the cause, and leave no partial or temporary file and every
-// previous good output untouched; SIGINT / SIGTERM during a bake keep every complete
-// frame, leave no temporary file, exit 130 / 143, and running the same command again gives
-// the outputs of an uninterrupted run.
+// Output safety through the keybake binary: the guarantees "Outputs are atomic" and
+// "Interruption" of docs/reliability.md#what-is-guaranteed, with the exit codes of
+// docs/usage.md#exit-codes. An output directory that cannot be created, a read-only one, a
+// full disk and a failing write each give exit 1, a message naming the file and the cause,
+// and leave no partial or temporary file and every previous good output untouched; SIGINT /
+// SIGTERM during a bake keep every complete frame, leave no temporary file, exit 130 / 143,
+// and running the same command again gives the outputs of an uninterrupted run.
 //
 // Read-only and full file systems are tmpfs mounts in a mount namespace of their own, held
 // by a child process and reached through /proc/<child>/root, so nothing on the machine
@@ -29,7 +30,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {
@@ -142,10 +143,10 @@ const Poses& figure_poses(size_t vertices) {
     made.erase(vertices);
     Poses p;
     p.dir = test::scratch_dir("safety_poses_" + std::to_string(vertices));
-    test::FigureOptions o;
+    FigureOptions o;
     o.keyframes = 11;
     o.target_vertices = vertices;
-    auto meshes = test::make_figure_poses(o);
+    auto meshes = make_figure_poses(o);
     for (size_t k = 0; k < meshes.size(); ++k) {
         p.paths.push_back(p.dir + "/pose_" + std::to_string(k) + ".ply");
         test::write_test_ply(p.paths.back(), meshes[k]);
@@ -198,8 +199,7 @@ TEST(OutputSafety, OutputDirectoryThatCannotBeCreated) {
     const Poses& p = figure_poses(2000);
     std::string d = test::scratch_dir("safety_nodir");
     test::write_file(d + "/blocker", "a file where a directory should be\n");
-    for (const std::string& out :
-         {d + "/blocker/frames/f_%04d.ply", d + "/blocker/anim.glb", d + "/blocker/sub/anim.pc2"}) {
+    for (const std::string& out : test::every_bake_output(d + "/blocker/sub")) {
         auto r = run_keybake(bake_args(p, out));
         expect_exit1(r, d + "/blocker", "cannot create");
         EXPECT_EQ(test::read_file(d + "/blocker"), "a file where a directory should be\n");
@@ -233,8 +233,7 @@ TEST(OutputSafety, ReadOnlyOutputDirectory) {
     else
         ASSERT_EQ(chmod(dir.c_str(), 0555), 0);
 
-    for (const std::string& out :
-         {dir + "/f_%04d.ply", dir + "/anim.glb", dir + "/anim.pc2", dir + "/sub/f_%d.off"}) {
+    for (const std::string& out : test::every_bake_output(dir)) {
         auto r = run_keybake(bake_args(p, out));
         expect_exit1(r, dir, cause);
     }
@@ -271,7 +270,7 @@ TEST(OutputSafety, FullDiskKeepsCompleteFramesAndLeavesNoPartialFile) {
     EXPECT_EQ(temporaries(dir), std::vector<std::string>{});
 
     // One big file: nothing at all, and the space is free again.
-    for (const std::string& out : {dir + "/anim.pc2", dir + "/anim.glb"}) {
+    for (const std::string& out : test::every_bake_output(dir, OutputFiles::one)) {
         r = run_keybake(bake_args(p, out, {"--fps", "120"}));
         expect_exit1(r, out.substr(0, out.size() - 4), "No space left on device");
         EXPECT_EQ(contents(dir), written) << out;
@@ -291,7 +290,7 @@ TEST(OutputSafety, WriteFailureLeavesPreviousOutputsIntact) {
     test::RunOptions limited;
     limited.file_size_bytes = 100 * 1024;  // every output here is larger
     // Other times: every output would change, none may.
-    for (const std::string& out : {d + "/f_%04d.ply", d + "/anim.glb", d + "/anim.pc2"}) {
+    for (const std::string& out : test::every_bake_output(d)) {
         auto r = run_keybake(bake_args(p, out, {"--fps", "24"}), limited);
         expect_exit1(r, d + "/", "File too large");
     }

@@ -1,6 +1,6 @@
-// Every scheme against an independent float64 reference written from SPEC §4: the curve
-// is evaluated directly on random 3D keyframes (no weights), then compared with
-// sum_k w_k K_k from scheme_weights.
+// Every scheme against an independent float64 reference written from the definitions in
+// docs/schemes.md#the-schemes: the curve is evaluated directly on random 3D keyframes (no
+// weights), then compared with sum_k w_k K_k from scheme_weights.
 #include "core/schemes.h"
 
 #include <gtest/gtest.h>
@@ -192,7 +192,7 @@ Vec3 blend(const std::vector<KeyWeight>& w, const std::vector<Vec3>& K) {
     return f;
 }
 
-// Boundaries between polynomial pieces, computed here from the SPEC.
+// Boundaries between polynomial pieces, computed here from docs/schemes.md#where-the-pieces-meet.
 std::vector<double> ref_boundaries(Scheme scheme, const std::vector<double>& T) {
     size_t p = T.size();
     std::vector<double> b;
@@ -257,8 +257,7 @@ std::vector<size_t> interpolated_keys(Scheme scheme, size_t p) {
     return keys;
 }
 
-constexpr Scheme kAllSchemes[] = {Scheme::bezier2, Scheme::bezier2_through, Scheme::bezier,
-                                  Scheme::linear,  Scheme::catmull_rom,     Scheme::bspline};
+const std::vector<Scheme> kAllSchemes = all_schemes();
 
 struct Case {
     Scheme scheme;

@@ -85,12 +85,12 @@ TEST(Timeline, RejectsAWrongTimesCount) {
         [] {
             make_timeline(5, 0, {0, 1, 2, 3}, 30);
         },
-        "--times has 4 values for 5 keyframes");
+        "times has 4 values for 5 keyframes");
     expect_input_error(
         [] {
             make_timeline(2, 0, {0, 1, 2}, 30);
         },
-        "--times has 3 values for 2 keyframes");
+        "times has 3 values for 2 keyframes");
 }
 
 TEST(Timeline, RejectsTimesThatDoNotIncrease) {
@@ -98,12 +98,12 @@ TEST(Timeline, RejectsTimesThatDoNotIncrease) {
         [] {
             make_timeline(4, 0, {0, 0.4, 0.2, 1}, 30);
         },
-        "--times: value 3 (0.2) is not greater than value 2 (0.4)");
+        "times: value 3 (0.2) is not greater than value 2 (0.4)");
     expect_input_error(
         [] {
             make_timeline(3, 0, {0, 1, 1}, 30);
         },
-        "--times: value 3 (1) is not greater than value 2 (1)");
+        "times: value 3 (1) is not greater than value 2 (1)");
 }
 
 TEST(Timeline, RejectsNonFiniteTimes) {
@@ -111,18 +111,18 @@ TEST(Timeline, RejectsNonFiniteTimes) {
         [] {
             make_timeline(3, 0, {0, NAN, 1}, 30);
         },
-        "--times: value 2 is not a finite number");
+        "times: value 2 is not a finite number");
     expect_input_error(
         [] {
             make_timeline(3, 0, {0, 1, INFINITY}, 30);
         },
-        "--times: value 3 is not a finite number (inf)");
+        "times: value 3 is not a finite number (inf)");
 }
 
 TEST(Timeline, RejectsBadFps) {
     for (double fps : {0.0, -30.0, double(NAN), double(INFINITY)})
         expect_input_error([&] { make_timeline(3, 0, {}, fps); },
-                           "--fps must be a finite number greater than 0");
+                           "fps must be a finite number greater than 0");
     expect_input_error([] { make_timeline(3, 0, {}, -30); }, "got -30");
 }
 
@@ -140,8 +140,8 @@ TEST(Timeline, RejectsFpsGivingTooManyFrames) {
 
 TEST(Timeline, RejectsANonFiniteDuration) {
     expect_input_error([] { make_timeline(3, INFINITY, {}, 30); },
-                       "--duration must be a finite number");
-    expect_input_error([] { make_timeline(3, NAN, {}, 30); }, "--duration");
+                       "duration must be a finite number");
+    expect_input_error([] { make_timeline(3, NAN, {}, 30); }, "duration");
 }
 
 TEST(ParseTimes, CommasAndWhitespace) {
@@ -235,20 +235,19 @@ TEST(FrameRange, SingleFrameWithoutAColon) {
 }
 
 TEST(FrameRange, Errors) {
-    expect_input_error([] { parse_frame_range("50:10", 61); },
-                       "--frames 50:10: start is after end");
-    expect_input_error([] { parse_frame_range("10:10", 61); }, "--frames 10:10 selects no frames");
+    expect_input_error([] { parse_frame_range("50:10", 61); }, "frames 50:10: start is after end");
+    expect_input_error([] { parse_frame_range("10:10", 61); }, "frames 10:10 selects no frames");
     expect_input_error([] { parse_frame_range("61:", 61); },
-                       "--frames 61:: start 61 is not below the frame count 61");
+                       "frames 61:: start 61 is not below the frame count 61");
     expect_input_error([] { parse_frame_range("70:80", 61); }, "start 70 is not below");
     expect_input_error([] { parse_frame_range("-5:10", 61); },
-                       "--frames -5:10: \"-5\" is not a frame number");
+                       "frames -5:10: \"-5\" is not a frame number");
     expect_input_error([] { parse_frame_range("1:-1", 61); }, "\"-1\" is not a frame number");
     expect_input_error([] { parse_frame_range("1.5:10", 61); }, "\"1.5\" is not a frame number");
     expect_input_error([] { parse_frame_range("10:20x", 61); }, "\"20x\" is not a frame number");
     expect_input_error([] { parse_frame_range(" 1:10", 61); }, "\" 1\" is not a frame number");
     expect_input_error([] { parse_frame_range("+1:10", 61); }, "is not a frame number");
-    expect_input_error([] { parse_frame_range("1:2:3", 61); }, "--frames 1:2:3: expected A:B");
+    expect_input_error([] { parse_frame_range("1:2:3", 61); }, "frames 1:2:3: expected A:B");
     expect_input_error([] { parse_frame_range("abc", 61); }, "\"abc\" is not a frame number");
     expect_input_error([] { parse_frame_range("99999999999999999999:", 61); },
                        "is not a frame number");

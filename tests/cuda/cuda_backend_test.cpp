@@ -1,6 +1,6 @@
-// The CUDA backend against the CPU backend (SPEC §9: within 1e-6 relative), its launch
-// and copy-back pipeline at awkward sizes, keyframe residency, and the device probe.
-// Tests that need a GPU skip where none is usable (KEYBAKE_REQUIRE_GPU=1: they fail).
+// The CUDA backend against the CPU backend (within 1e-6 relative: docs/cuda.md#accuracy),
+// its launch and copy-back pipeline at awkward sizes, keyframe residency, and the device
+// probe. Tests that need a GPU skip where none is usable (KEYBAKE_REQUIRE_GPU=1: they fail).
 #include "cuda/cuda_backend.h"
 #include "tests/cuda/need_gpu.h"
 
@@ -13,19 +13,18 @@
 
 #include "core/thread_pool.h"
 #include "core/timeline.h"
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 
 namespace kb {
 namespace {
 
 PoseSet figure_poses(int keyframes, size_t vertices) {
-    test::FigureOptions o;
+    FigureOptions o;
     o.keyframes = keyframes;
     o.target_vertices = vertices;
     PoseSet set;
     int k = 0;
-    for (Mesh& m : test::make_figure_poses(o))
-        add_pose(set, std::move(m), "k" + std::to_string(k++));
+    for (Mesh& m : make_figure_poses(o)) add_pose(set, std::move(m), "k" + std::to_string(k++));
     return set;
 }
 
@@ -112,8 +111,7 @@ TEST(CudaBackendGpu, AgreesWithTheCpuForEveryScheme) {
     ThreadPool pool(4);
     auto cpu = make_cpu_backend(poses, pool);
     CudaBackend gpu(poses);
-    for (Scheme s : {Scheme::bezier2, Scheme::bezier2_through, Scheme::bezier, Scheme::linear,
-                     Scheme::catmull_rom, Scheme::bspline}) {
+    for (Scheme s : all_schemes()) {
         compare_scheme(poses, s, gpu, *cpu);
         if (HasFailure()) return;
     }
@@ -166,7 +164,7 @@ TEST(CudaBackendGpu, LargeMeshOverSeveralChunks) {
     compare_scheme(poses, Scheme::bezier2, gpu, *cpu, 5);
 }
 
-// SPEC §9: keyframes go down once; per frame only the weights do.
+// Keyframes go down once; per frame only the weights do (docs/cuda.md#data-movement).
 TEST(CudaBackendGpu, KeyframesAreUploadedOnce) {
     KB_NEED_GPU();
     const size_t p = 11, m = 50000;

@@ -10,20 +10,20 @@
 #include "core/timeline.h"
 #include "core/triangulate.h"
 #include "cuda/cuda_backend.h"
+#include "samples/figure/figure.h"
 #include "tests/cuda/need_gpu.h"
-#include "tests/support/figure.h"
 
 namespace kb {
 namespace {
 
 TEST(CudaNormalsGpu, EqualTheCpuNormalsOfEveryFrame) {
     KB_NEED_GPU();
-    test::FigureOptions o;
+    FigureOptions o;
     o.keyframes = 7;
     o.target_vertices = 30000;
     PoseSet poses;
     int k = 0;
-    for (Mesh& m : test::make_figure_poses(o)) add_pose(poses, std::move(m), std::to_string(k++));
+    for (Mesh& m : make_figure_poses(o)) add_pose(poses, std::move(m), std::to_string(k++));
     const size_t m = poses.vertex_count();
     std::vector<uint32_t> tris =
         triangulate(poses.positions[0].data(), m, poses.face_offsets, poses.face_indices);

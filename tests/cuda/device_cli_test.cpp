@@ -1,6 +1,7 @@
-// --device and --cuda-block on the command line (SPEC §6, §9): exit 3 with a message that
-// says what is missing when CUDA is asked for and unusable, the CPU with a note under auto,
-// and on a GPU machine CUDA output equal to CPU output. Built with and without CUDA.
+// --device and --cuda-block on the command line (docs/cuda.md#choosing-the-device,
+// docs/usage.md#exit-codes): exit 3 with a message that says what is missing when CUDA is
+// asked for and unusable, the CPU with a note under auto, and on a GPU machine CUDA output
+// equal to CPU output (docs/cuda.md#accuracy). Built with and without CUDA.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +11,7 @@
 
 #include "core/schemes.h"
 #include "io/mesh_reader.h"
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 #include "tests/support/fixtures.h"
 #ifdef KEYBAKE_HAS_CUDA
 #include "tests/cuda/need_gpu.h"
@@ -43,10 +44,10 @@ private:
 // Five poses of the figure, with colours (so colours are blended too).
 std::string figure_dir(const std::string& name, size_t vertices = 600) {
     std::string dir = test::scratch_dir(name);
-    test::FigureOptions o;
+    FigureOptions o;
     o.keyframes = 5;
     o.target_vertices = vertices;
-    auto poses = test::make_figure_poses(o);
+    auto poses = make_figure_poses(o);
     for (size_t k = 0; k < poses.size(); ++k)
         test::write_test_ply(dir + "/pose_" + std::to_string(k + 1) + ".ply", poses[k]);
     return dir;

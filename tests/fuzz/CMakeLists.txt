@@ -10,9 +10,10 @@ endif()
 set(KB_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                        -fno-omit-frame-pointer)
 set(KB_ROOT ${PROJECT_SOURCE_DIR})
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})  # build-fuzz/tests/fuzz/
 add_library(keybake_fuzz_lib STATIC
   ${KB_ROOT}/io/ply_reader.cpp ${KB_ROOT}/io/off_reader.cpp ${KB_ROOT}/io/mesh_reader.cpp
-  ${KB_ROOT}/io/inputs.cpp ${KB_ROOT}/io/frame_pattern.cpp
+  ${KB_ROOT}/io/inputs.cpp ${KB_ROOT}/io/frame_pattern.cpp ${KB_ROOT}/io/paths.cpp
   ${KB_ROOT}/core/timeline.cpp ${KB_ROOT}/core/mesh.cpp ${KB_ROOT}/core/pose_set.cpp
   ${KB_ROOT}/core/thread_pool.cpp)
 target_include_directories(keybake_fuzz_lib PUBLIC ${KB_ROOT})

@@ -21,7 +21,7 @@
 
 namespace kb::fuzz {
 
-// The invariants every loaded pose must keep (SPEC §5, core/mesh.h).
+// The invariants every loaded pose must keep (docs/input.md#loaded-poses, core/mesh.h).
 inline std::string check_mesh(const Mesh& m) {
     const size_t v = m.vertex_count();
     if (m.positions.size() != 3 * v) return "positions are not #V by 3";
@@ -117,7 +117,7 @@ inline std::string check_frames(const char* data, size_t size) {
     if (r.ec != std::errc() || count < 1 || count > 100000000) count = 61;
 
     try {
-        FrameRange range = parse_frame_range(spec, count);
+        FrameRange range = parse_frame_range(spec, count, "--frames");
         if (!(range.first >= 0 && range.first < range.last && range.last <= count))
             return "range [" + std::to_string(range.first) + ", " + std::to_string(range.last) +
                    ") outside [0, " + std::to_string(count) + ")";

@@ -21,8 +21,8 @@
 #include "core/timeline.h"
 #include "core/triangulate.h"
 #include "io/gltf_writer.h"
+#include "samples/figure/figure.h"
 #include "tests/io/gltf_reference.h"
-#include "tests/support/figure.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {

@@ -9,12 +9,11 @@
 #include "core/mesh.h"
 #include "core/pose_set.h"
 #include "core/schemes.h"
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 
 namespace kb::test {
 
-inline const Scheme kAllSchemes[] = {Scheme::bezier2, Scheme::bezier2_through, Scheme::bezier,
-                                     Scheme::linear,  Scheme::catmull_rom,     Scheme::bspline};
+inline const std::vector<Scheme> kAllSchemes = all_schemes();
 
 // "poses/pose_00.ply", "poses/pose_01.ply", ...
 inline std::string pose_name(size_t k) {

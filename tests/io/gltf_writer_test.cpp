@@ -15,8 +15,8 @@
 #include "core/thread_pool.h"
 #include "core/timeline.h"
 #include "core/triangulate.h"
+#include "samples/figure/figure.h"
 #include "tests/io/gltf_reference.h"
-#include "tests/support/figure.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "samples/figure/figure.h"
 #include "tests/render/image_check.h"
-#include "tests/support/figure.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {
@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 const std::string& figure_dir() {
     static std::string dir = [] {
         std::string d = test::scratch_dir("baseline_figure");
-        auto poses = test::make_figure_poses({});
+        auto poses = make_figure_poses({});
         for (size_t k = 0; k < poses.size(); ++k)
             test::write_test_ply(d + "/pose_" + std::to_string(k + 1) + ".ply", poses[k]);
         return d;
@@ -31,9 +31,9 @@ const std::string& figure_dir() {
 const std::string& clay_figure_dir() {
     static std::string dir = [] {
         std::string d = test::scratch_dir("baseline_clay");
-        test::FigureOptions o;
+        FigureOptions o;
         o.colors = false;
-        auto poses = test::make_figure_poses(o);
+        auto poses = make_figure_poses(o);
         for (size_t k = 0; k < poses.size(); ++k)
             test::write_test_ply(d + "/pose_" + std::to_string(k + 1) + ".ply", poses[k]);
         return d;

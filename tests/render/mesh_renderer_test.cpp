@@ -5,8 +5,8 @@
 
 #include "render/gl_context.h"
 #include "render/gl_thread.h"
+#include "samples/figure/figure.h"
 #include "tests/render/image_check.h"
-#include "tests/support/figure.h"
 
 namespace kb {
 namespace {
@@ -156,11 +156,11 @@ TEST(ClosedOutwardTriangles, PartsAreJudgedApart) {
 TEST(MeshRenderer, CullingClosedPartsLeavesTheImageAsItWas) {
     // The figure is made of closed tubes: culled, it must look exactly as drawn two-sided,
     // from the front, the side and above.
-    test::FigureOptions options;
+    FigureOptions options;
     options.keyframes = 3;
     options.target_vertices = 4000;
     PoseSet poses;
-    for (Mesh& m : test::make_figure_poses(options)) add_pose(poses, std::move(m), "pose");
+    for (Mesh& m : make_figure_poses(options)) add_pose(poses, std::move(m), "pose");
     RenderMesh culled = prepare_render_mesh(poses);
     RenderMesh two_sided = prepare_render_mesh(poses, false);
     ASSERT_EQ(culled.closed_triangles, culled.triangles.size() / 3);  // every tube is closed

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "render/contact_sheet.h"
+#include "samples/figure/figure.h"
 #include "tests/render/image_check.h"
-#include "tests/support/figure.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {
@@ -30,16 +30,16 @@ std::string write_poses(const std::string& name, const std::vector<Mesh>& poses)
 
 // The sample's character: 11 keyframes waving, ~1500 vertices, coloured, Y up.
 const std::string& wave_dir() {
-    static std::string dir = write_poses("render_wave", test::make_figure_poses({}));
+    static std::string dir = write_poses("render_wave", make_figure_poses({}));
     return dir;
 }
 
 const std::string& clay_dir() {
     static std::string dir = [] {
-        test::FigureOptions o;
+        FigureOptions o;
         o.colors = false;
         o.keyframes = 5;
-        return write_poses("render_clay", test::make_figure_poses(o));
+        return write_poses("render_clay", make_figure_poses(o));
     }();
     return dir;
 }
@@ -123,11 +123,11 @@ TEST(RenderCommand, FramesTheWholeAnimationOnceWithoutClipping) {
 }
 
 TEST(RenderCommand, TurntableOfAWalkingZUpCharacterStaysInFrame) {
-    test::FigureOptions o;
-    o.motion = test::FigureOptions::Motion::walk;
+    FigureOptions o;
+    o.motion = FigureOptions::Motion::walk;
     o.z_up = true;
     o.keyframes = 5;
-    std::string in = write_poses("render_walk_zup", test::make_figure_poses(o));
+    std::string in = write_poses("render_walk_zup", make_figure_poses(o));
     std::string out = test::scratch_dir("render_walk_zup_out");
     auto j = render_ok({in, "-o", out + "/t_%02d.png", "--up", "z", "--turntable", "12",
                         "--animate", "--width", "120", "--height", "120", "--background",
@@ -377,10 +377,10 @@ TEST(RenderCommand, PeakMemoryDoesNotGrowWithFrameCount) {
     // 31 and 301 frames of a 20k-vertex character at 320x180: frames are encoded and written
     // as they come, so the longer run holds no more than the shorter one.
     static std::string dir = [] {
-        test::FigureOptions o;
+        FigureOptions o;
         o.keyframes = 3;
         o.target_vertices = 20000;
-        return write_poses("render_memory_poses", test::make_figure_poses(o));
+        return write_poses("render_memory_poses", make_figure_poses(o));
     }();
     auto run = [&](const char* fps) {
         std::string out = test::scratch_dir(std::string("render_memory_") + fps);

@@ -1,4 +1,4 @@
-#include "tests/support/figure.h"
+#include "samples/figure/figure.h"
 
 #include <gtest/gtest.h>
 

@@ -143,4 +143,13 @@ void write_test_ply(const std::string& path, const Mesh& mesh) {
     write_file(path, s);
 }
 
+std::vector<std::string> every_bake_output(const std::string& dir,
+                                           std::optional<OutputFiles> files) {
+    std::vector<std::string> outputs;
+    for (const OutputFormat& f : output_formats())
+        if (f.command == OutputCommand::bake && (!files || f.files == *files))
+            outputs.push_back(dir + "/" + f.example);
+    return outputs;
+}
+
 }  // namespace kb::test

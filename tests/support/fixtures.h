@@ -1,9 +1,11 @@
 #pragma once
 // Helpers shared by the tests: scratch directories, files, running the keybake binary.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/mesh.h"
+#include "io/output_formats.h"
 
 namespace kb::test {
 
@@ -39,5 +41,11 @@ RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& op
 // Writes a mesh as a binary little-endian PLY with float xyz, uchar RGBA colours when
 // present and `list uchar int vertex_indices` faces. Independent of io/'s writers.
 void write_test_ply(const std::string& path, const Mesh& mesh);
+
+// One -o name under `dir` for every bake output type in io/output_formats.cpp, from the
+// row's example ("frames/frame_%04d.ply" -> dir/frames/frame_%04d.ply); only the rows that
+// write `files` when given. A new output type is then covered by every test that uses it.
+std::vector<std::string> every_bake_output(const std::string& dir,
+                                           std::optional<OutputFiles> files = std::nullopt);
 
 }  // namespace kb::test

@@ -1,0 +1,122 @@
+#include "cli/options.h"
+
+#include <cstdio>
+
+#include "core/error.h"
+#include "core/suggest.h"
+#ifdef KEYBAKE_HAS_CUDA
+#include "cuda/cuda_backend.h"
+#endif
+
+namespace kb {
+
+Timeline timeline_for(const TimingSettings& s, size_t keyframes) {
+    if (!s.times.empty() && !s.times_file.empty())
+        throw InputError("--times and --times-file: give one of them, not both");
+    std::vector<double> times;
+    if (!s.times.empty()) times = parse_times(s.times, "--times");
+    if (!s.times_file.empty()) {
+        std::FILE* f = std::fopen(s.times_file.c_str(), "rb");
+        if (!f) throw InputError(s.times_file + ": cannot open times file");
+        std::string text;
+        char buf[4096];
+        size_t n;
+        while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+            text.append(buf, n);
+            if (text.size() > (size_t(1) << 24)) {
+                std::fclose(f);
+                throw InputError(s.times_file + ": times file is over 16 MiB");
+            }
+        }
+        std::fclose(f);
+        times = parse_times(text, s.times_file);
+    }
+    return make_timeline(keyframes, s.duration, times, s.fps, {"--fps", "--duration", "--times"});
+}
+
+FrameRange frame_range_for(const TimingSettings& s, int64_t frame_count) {
+    return parse_frame_range(s.frames, frame_count, "--frames");
+}
+
+Scheme scheme_for(const std::string& name) {
+    if (auto scheme = parse_scheme(name)) return *scheme;
+    std::string names;
+    for (const auto& n : scheme_names()) names += " " + n;
+    throw InputError("--scheme " + name + ": unknown scheme" + did_you_mean(name, scheme_names()) +
+                     " (one of:" + names + ")");
+}
+
+void check_one_of(const char* flag, const std::string& value,
+                  std::initializer_list<const char*> names) {
+    std::vector<std::string> candidates(names.begin(), names.end());
+    for (const std::string& n : candidates)
+        if (value == n) return;
+    std::string list;
+    for (size_t i = 0; i < candidates.size(); ++i)
+        list += (i == 0 ? "" : i + 1 == candidates.size() ? " or " : ", ") + candidates[i];
+    throw InputError(std::string(flag) + " " + value + ": expected " + list +
+                     did_you_mean(value, candidates));
+}
+
+DeviceChoice choose_device(const std::string& device, int cuda_block) {
+    check_one_of("--device", device, {"auto", "cpu", "cuda"});
+    DeviceChoice choice;
+    choice.cuda_block = cuda_block;
+    if (cuda_block < 32 || cuda_block > 1024 || cuda_block % 32 != 0)
+        throw InputError("--cuda-block " + std::to_string(cuda_block) +
+                         ": threads per block must be a multiple of 32 from 32 to 1024");
+    if (device == "cpu") {
+        choice.note = "--device cpu";
+        return choice;
+    }
+#ifdef KEYBAKE_HAS_CUDA
+    // cuda: the whole check (a context, the kernel image) before any input is read. auto:
+    // only the count here, which needs no context; make_backend falls back if the rest fails.
+    choice.required = device == "cuda";
+    CudaDeviceStatus status;
+    if (choice.required)
+        status = probe_cuda_device();
+    else
+        status.usable = cuda_device_count(&status.reason) > 0;
+    if (status.usable) {
+        choice.cuda = true;
+        choice.note = choice.required ? "--device cuda" : "a CUDA device answered";
+        return choice;
+    }
+    if (choice.required)
+        throw UnavailableError("--device cuda: no usable CUDA device: " + status.reason);
+    choice.note = "no usable CUDA device, using the CPU: " + status.reason;
+    return choice;
+#else
+    if (device == "cuda")
+        throw UnavailableError(
+            "--device cuda: this keybake was built without the CUDA backend (nvcc was not found "
+            "at build time)");
+    choice.note = "built without CUDA: using the CPU";
+    return choice;
+#endif
+}
+
+BakePlan plan_bake(const BakeFlags& f) {
+    BakePlan plan;
+    plan.scheme = scheme_for(f.scheme);
+    check_one_of("--device", f.device, {"auto", "cpu", "cuda"});
+    check_one_of("--gltf-curve", f.gltf_curve, {"sampled", "exact"});
+    check_one_of("--sparse", f.sparse, {"auto", "on", "off"});
+    check_one_of("--up", f.up, {"y", "z"});
+    plan.format = find_output_format(f.output, OutputCommand::bake);
+    if (!plan.format) throw InputError(unknown_output_message(f.output, OutputCommand::bake));
+    plan.sink.path = f.output;
+    plan.sink.pattern = output_pattern(*plan.format, f.output);
+    plan.sink.ascii = f.ascii;
+    GltfOptions& g = plan.sink.gltf;
+    g.curve = f.gltf_curve == "exact" ? GltfOptions::Curve::exact : GltfOptions::Curve::sampled;
+    g.sparse = f.sparse == "on"    ? GltfOptions::Sparse::on
+               : f.sparse == "off" ? GltfOptions::Sparse::off
+                                   : GltfOptions::Sparse::auto_;
+    g.compress = f.compress;
+    g.z_up = f.up == "z";
+    return plan;
+}
+
+}  // namespace kb

@@ -1,0 +1,34 @@
+# keybake_tests: every tests/**/*_test.cpp (the tree mirrors the sources), the renderer's
+# and the GPU's when those are built. Linked against the libraries, not the binary's objects;
+# the binary tests run build/keybake (KEYBAKE_EXE).
+find_package(GTest REQUIRED)
+find_package(TinyGLTF REQUIRED)  # reads back what the glTF writer wrote
+
+file(GLOB_RECURSE KB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")
+if(NOT TARGET keybake_render)
+  list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/render/")
+endif()
+if(NOT TARGET keybake_cuda)
+  # blend_body_test (the shared kernel body on the CPU) and device_cli_test (--device with and
+  # without CUDA) need no CUDA build.
+  list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/cuda/cuda_[a-z_]+_test\\.cpp$")
+endif()
+
+add_executable(keybake_tests ${KB_TEST_SOURCES} support/fixtures.cpp)
+target_compile_options(keybake_tests PRIVATE ${KB_WARNINGS})
+target_link_libraries(keybake_tests PRIVATE keybake_cli keybake_figure OpenMeshCore
+                                            TinyGLTF::TinyGLTF GTest::gtest_main)
+target_compile_definitions(keybake_tests PRIVATE
+  KEYBAKE_EXE="$<TARGET_FILE:keybake>"
+  KEYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(keybake_tests keybake)
+if(TARGET keybake_render)
+  target_link_libraries(keybake_tests PRIVATE keybake_render)
+  # Rendering tests write their failed images (actual + difference) here for a person.
+  file(GLOB KB_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp)
+  set_source_files_properties(${KB_RENDER_TESTS} PROPERTIES COMPILE_DEFINITIONS
+    "KEYBAKE_RENDER_ARTIFACTS=\"${CMAKE_BINARY_DIR}/render-test-artifacts\"")
+endif()
+include(GoogleTest)
+gtest_discover_tests(keybake_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,270 @@
+// The CLI library called directly (cli/options.h, cli/render_options.h), the output-format
+// table (io/output_formats.h) and "did you mean" (core/suggest.h): flags in, a validated
+// plan or one InputError out. The binary tests keep exit codes and end-to-end behaviour.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "cli/options.h"
+#include "core/error.h"
+#include "core/suggest.h"
+#include "io/output_formats.h"
+#ifdef KEYBAKE_HAS_RENDER
+#include "cli/render_options.h"
+#endif
+
+namespace kb {
+namespace {
+
+template <typename F>
+std::string input_error(F&& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no InputError)";
+}
+
+BakeFlags bake_flags(const std::string& output) {
+    BakeFlags f;
+    f.inputs = {"poses"};
+    f.output = output;
+    return f;
+}
+
+TEST(Suggest, ClosestNameByEditsThenPrefix) {
+    const std::vector<std::string> schemes = scheme_names();
+    EXPECT_EQ(closest_name("bezir", schemes), "bezier");
+    EXPECT_EQ(closest_name("bezeir2", schemes), "bezier2");      // two neighbours swapped
+    EXPECT_EQ(closest_name("Linear", schemes), "linear");        // case aside, the same name
+    EXPECT_EQ(closest_name("catmull", schemes), "catmull-rom");  // the only one it starts
+    EXPECT_EQ(closest_name("bez", schemes), "");                 // starts three: ambiguous
+    EXPECT_EQ(closest_name("spline", schemes), "bspline");
+    EXPECT_EQ(closest_name("cubic", schemes), "");
+    EXPECT_EQ(closest_name("", schemes), "");
+    EXPECT_EQ(did_you_mean("kuda", {"auto", "cpu", "cuda"}), " (did you mean \"cuda\"?)");
+    EXPECT_EQ(did_you_mean("gpu", {"auto", "cpu", "cuda"}), " (did you mean \"cpu\"?)");
+    EXPECT_EQ(did_you_mean("metal", {"auto", "cpu", "cuda"}), "");
+}
+
+TEST(OutputFormats, TableIsConsistent) {
+    std::set<std::string> names, extensions;
+    for (const OutputFormat& f : output_formats()) {
+        EXPECT_TRUE(names.insert(f.name).second) << f.name;
+        EXPECT_TRUE(extensions.insert(f.extension).second) << f.extension;
+        EXPECT_EQ(std::string(".") + f.name, f.extension);
+        EXPECT_EQ(find_output_format(f.example, f.command), &f) << f.example;
+        EXPECT_EQ(f.make_sink != nullptr, f.command == OutputCommand::bake) << f.name;
+        // The example of a per-frame type has a frame field; a whole-animation one has none.
+        EXPECT_EQ(parse_frame_pattern(f.example).has_value(), f.files != OutputFiles::one)
+            << f.example;
+        EXPECT_GT(std::string(f.description).size(), 10u);
+    }
+    EXPECT_EQ(find_output_format("OUT/ANIM.GLB", OutputCommand::bake)->name, std::string("glb"));
+    EXPECT_EQ(find_output_format("anim.glb", OutputCommand::render), nullptr);
+    EXPECT_EQ(find_output_format("anim.gif", OutputCommand::bake), nullptr);
+    EXPECT_EQ(find_output_format("anim", OutputCommand::bake), nullptr);
+}
+
+TEST(OutputFormats, MessagesListTheTable) {
+    std::string m = unknown_output_message("out/anim.glbb", OutputCommand::bake);
+    EXPECT_EQ(m.rfind("out/anim.glbb: unknown output type (did you mean \".glb\"?) (use ", 0), 0u)
+        << m;
+    for (const OutputFormat& f : output_formats())
+        EXPECT_EQ(m.find(f.example) != std::string::npos, f.command == OutputCommand::bake) << m;
+    EXPECT_EQ(unknown_output_message("x.jpg", OutputCommand::render),
+              "x.jpg: unknown image type (use frames/frame_%04d.png, still.png or anim.gif)");
+    EXPECT_EQ(output_examples(OutputCommand::render, " | ", " | "),
+              "frames/frame_%04d.png | still.png | anim.gif");
+}
+
+TEST(OutputFormats, DocsListEveryType) {
+    // docs/usage.md (bake) and docs/render.md (render) have a row for every type.
+    for (const char* doc : {"docs/usage.md", "docs/render.md"}) {
+        std::ifstream in(std::string(KEYBAKE_SOURCE_DIR) + "/" + doc);
+        std::stringstream text;
+        text << in.rdbuf();
+        OutputCommand command =
+            std::string(doc) == "docs/usage.md" ? OutputCommand::bake : OutputCommand::render;
+        std::vector<std::string> rows;  // the lines of its tables
+        for (std::string line; std::getline(text, line);)
+            if (line.rfind("| `", 0) == 0) rows.push_back(line);
+        for (const OutputFormat& f : output_formats()) {
+            if (f.command != command) continue;
+            bool listed = false;
+            for (const std::string& row : rows)
+                listed =
+                    listed || row.find(std::string("`") + f.example + "`") != std::string::npos;
+            EXPECT_TRUE(listed) << doc << " has no table row for " << f.example;
+        }
+    }
+}
+
+TEST(PlanBake, EveryOutputTypeOfTheTable) {
+    for (const OutputFormat& f : output_formats()) {
+        if (f.command != OutputCommand::bake) continue;
+        BakePlan plan = plan_bake(bake_flags(std::string("out/") + f.example));
+        EXPECT_EQ(plan.format, &f);
+        EXPECT_EQ(plan.sink.pattern.has_value(), f.files == OutputFiles::per_frame) << f.name;
+    }
+}
+
+TEST(PlanBake, GltfOptionsFromFlags) {
+    BakeFlags f = bake_flags("a.glb");
+    f.gltf_curve = "exact";
+    f.sparse = "off";
+    f.up = "z";
+    f.compress = true;
+    f.scheme = "catmull-rom";
+    BakePlan plan = plan_bake(f);
+    EXPECT_EQ(plan.scheme, Scheme::catmull_rom);
+    EXPECT_EQ(plan.sink.gltf.curve, GltfOptions::Curve::exact);
+    EXPECT_EQ(plan.sink.gltf.sparse, GltfOptions::Sparse::off);
+    EXPECT_TRUE(plan.sink.gltf.z_up);
+    EXPECT_TRUE(plan.sink.gltf.compress);
+}
+
+TEST(PlanBake, BadValuesNameTheFlagAndTheChoices) {
+    auto with = [](void (*set)(BakeFlags&)) {
+        BakeFlags f = bake_flags("a.glb");
+        set(f);
+        return input_error([&] { plan_bake(f); });
+    };
+    EXPECT_EQ(with([](BakeFlags& f) { f.scheme = "bezir"; }),
+              "--scheme bezir: unknown scheme (did you mean \"bezier\"?) (one of: bezier2 "
+              "bezier2-through bezier linear catmull-rom bspline)");
+    EXPECT_EQ(with([](BakeFlags& f) { f.device = "kuda"; }),
+              "--device kuda: expected auto, cpu or cuda (did you mean \"cuda\"?)");
+    EXPECT_EQ(with([](BakeFlags& f) { f.gltf_curve = "exakt"; }),
+              "--gltf-curve exakt: expected sampled or exact (did you mean \"exact\"?)");
+    EXPECT_EQ(with([](BakeFlags& f) { f.sparse = "yes"; }),
+              "--sparse yes: expected auto, on or off");
+    EXPECT_EQ(with([](BakeFlags& f) { f.up = "Z"; }),
+              "--up Z: expected y or z (did you mean \"z\"?)");
+    EXPECT_EQ(with([](BakeFlags& f) {
+                  f.output = "f_%04d.pyl";
+              }).rfind("f_%04d.pyl: unknown output type (did you mean \".ply\"?)", 0),
+              0u);
+    EXPECT_EQ(with([](BakeFlags& f) { f.output = "frames/f.ply"; }),
+              "frames/f.ply: one mesh per frame needs a frame number field, e.g. frame_%04d.ply");
+    EXPECT_NE(with([](BakeFlags& f) { f.output = "f_%d_%d.obj"; }).find("f_%d_%d.obj"),
+              std::string::npos);
+}
+
+TEST(CheckOneOf, AcceptsOnlyTheNames) {
+    EXPECT_NO_THROW(check_one_of("--shading", "flat", {"smooth", "flat"}));
+    EXPECT_EQ(input_error([] {
+                  check_one_of("--shading", "", {"smooth", "flat"});
+              }),
+              "--shading : expected smooth or flat");
+}
+
+TEST(Timing, MessagesNameTheFlags) {
+    TimingSettings t;
+    t.fps = 0;
+    EXPECT_EQ(input_error([&] { timeline_for(t, 3); }).rfind("--fps must be", 0), 0u);
+    t.fps = 30;
+    t.times = "0,1";
+    EXPECT_EQ(input_error([&] { timeline_for(t, 3); }), "--times has 2 values for 3 keyframes");
+    t.times.clear();
+    t.frames = "9:3";
+    EXPECT_EQ(input_error([&] { frame_range_for(t, 20); }).rfind("--frames 9:3", 0), 0u);
+}
+
+#ifdef KEYBAKE_HAS_RENDER
+RenderFlags render_flags(const std::string& output) {
+    RenderFlags f;
+    f.inputs = {"poses"};
+    f.output = output;
+    return f;
+}
+
+TEST(PlanRender, OutputsFromTheTable) {
+    RenderJob seq = plan_render(render_flags("out/f_%04d.png"));
+    EXPECT_EQ(seq.format, "png");
+    ASSERT_TRUE(seq.pattern.has_value());
+    EXPECT_EQ(seq.pattern->format(7), "out/f_0007.png");
+    RenderJob still = plan_render(render_flags("still.PNG"));
+    EXPECT_EQ(still.format, "png");
+    EXPECT_FALSE(still.pattern.has_value());
+    EXPECT_EQ(plan_render(render_flags("a.gif")).format, "gif");
+    RenderFlags sheet_only = render_flags("");
+    sheet_only.contact_sheet = "sheet.png";
+    EXPECT_EQ(plan_render(sheet_only).format, "");
+}
+
+TEST(PlanRender, ChecksBeforeAnyPoseIsRead) {
+    auto with = [](void (*set)(RenderFlags&)) {
+        RenderFlags f = render_flags("f_%d.png");
+        set(f);
+        return input_error([&] { plan_render(f); });
+    };
+    EXPECT_EQ(with([](RenderFlags& f) { f.output.clear(); }),
+              "nothing to render: give -o OUT (frames/frame_%04d.png, still.png or anim.gif) "
+              "and/or --contact-sheet sheet.png");
+    EXPECT_EQ(with([](RenderFlags& f) { f.output = "a.jpg"; }),
+              "a.jpg: unknown image type (use frames/frame_%04d.png, still.png or anim.gif)");
+    EXPECT_EQ(with([](RenderFlags& f) { f.shading = "flt"; }),
+              "--shading flt: expected smooth or flat (did you mean \"flat\"?)");
+    EXPECT_EQ(with([](RenderFlags& f) { f.png_filter = "peath"; }),
+              "--png-filter peath: expected none, sub, up, avg, paeth or adaptive (did you mean "
+              "\"paeth\"?)");
+    EXPECT_EQ(with([](RenderFlags& f) { f.width = 0; }), "--width/--height: 1 to 16384 pixels");
+    EXPECT_EQ(with([](RenderFlags& f) { f.samples = 65; }), "--samples: 1 to 64");
+    EXPECT_EQ(with([](RenderFlags& f) { f.fov = 170; }), "--fov: degrees, between 1 and 170");
+    EXPECT_EQ(with([](RenderFlags& f) { f.background = "#12345"; }),
+              "--background #12345: expected #RRGGBB or transparent");
+    EXPECT_EQ(with([](RenderFlags& f) { f.animate = true; }).rfind("--animate goes with", 0), 0u);
+    EXPECT_EQ(with([](RenderFlags& f) {
+                  f.pose = 1;
+                  f.time = 0.5;
+              }),
+              "--time and --pose: give one of them");
+    EXPECT_EQ(with([](RenderFlags& f) { f.sheet_cell = "8x8"; }).rfind("--sheet-cell 8x8", 0), 0u);
+}
+
+TEST(PlanRender, FitToPosesChecksPoseTimeAndStill) {
+    PoseSet poses;
+    for (int k = 0; k < 3; ++k) {
+        poses.names.push_back("p" + std::to_string(k) + ".ply");
+        poses.positions.push_back({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    }
+    poses.face_offsets = {0, 3};
+    poses.face_indices = {0, 1, 2};
+    Timeline timeline = make_timeline(3, 0, {}, 30);  // 0 .. 0.4 s, 13 frames
+
+    RenderFlags f = render_flags("still.png");
+    f.pose = 3;
+    RenderJob job = plan_render(f);
+    EXPECT_EQ(input_error([&] { fit_render_to_poses(job, f, poses, timeline); }),
+              "--pose 3: keyframes are numbered 0 to 2");
+    f.pose = 2;
+    job = plan_render(f);
+    fit_render_to_poses(job, f, poses, timeline);
+    EXPECT_EQ(job.range.count(), 1);
+    EXPECT_EQ(job.sheet_labels, (std::vector<std::string>{"p0 t=0.00", "p1 t=0.20", "p2 t=0.40"}));
+
+    RenderFlags seq = render_flags("still.png");  // 13 frames into one image
+    job = plan_render(seq);
+    EXPECT_EQ(input_error([&] { fit_render_to_poses(job, seq, poses, timeline); }),
+              "still.png: 13 frames need a frame number field, e.g. frame_%04d.png (or anim.gif)");
+    seq.timing.frames = "12";
+    job = plan_render(seq);
+    fit_render_to_poses(job, seq, poses, timeline);
+    EXPECT_EQ(job.range.first, 12);
+
+    RenderFlags late = render_flags("t.png");
+    late.time = 0.5;
+    job = plan_render(late);
+    EXPECT_EQ(input_error([&] {
+                  fit_render_to_poses(job, late, poses, timeline);
+              }).rfind("--time 0.500000: outside the keyframe times", 0),
+              0u);
+}
+#endif
+
+}  // namespace
+}  // namespace kb
