@@ -4,19 +4,61 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/command.h"
 #include "cli/progress.h"
 #include "core/bake.h"
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "io/frame_files.h"
 #include "io/inputs.h"
 #include "io/output_formats.h"
+#include "io/output_lock.h"
 
 namespace kb {
 
 namespace {
+
+// --dry-run: what a run would read and write, writing nothing.
+void print_dry_run(bool json, const PoseSet& poses, const Timeline& timeline, FrameRange range,
+                   Scheme scheme, const std::vector<std::string>& outputs) {
+    if (json) {
+        nlohmann::json keys = nlohmann::json::array();
+        for (size_t k = 0; k < poses.keyframe_count(); ++k)
+            keys.push_back(
+                {{"index", k}, {"time", timeline.key_times[k]}, {"path", poses.names[k]}});
+        nlohmann::json j = {{"dry_run", true},
+                            {"keyframes", keys},
+                            {"frames", range.count()},
+                            {"first_frame", range.first},
+                            {"last_frame", range.last - 1},
+                            {"total_frames", timeline.frame_count()},
+                            {"fps", timeline.fps},
+                            {"scheme", scheme_name(scheme)},
+                            {"vertices", poses.vertex_count()},
+                            {"faces", poses.face_count()},
+                            {"outputs", outputs}};
+        std::printf("%s\n", j.dump().c_str());
+        return;
+    }
+    std::printf("keyframes (%zu, %zu vertices, %zu faces):\n", poses.keyframe_count(),
+                poses.vertex_count(), poses.face_count());
+    for (size_t k = 0; k < poses.keyframe_count(); ++k)
+        std::printf("  %3zu  t=%.6g s  %s\n", k, timeline.key_times[k], poses.names[k].c_str());
+    std::printf("frames %lld..%lld (%lld of %lld) at %.6g fps, scheme %s\n", (long long)range.first,
+                (long long)range.last - 1, (long long)range.count(),
+                (long long)timeline.frame_count(), timeline.fps, scheme_name(scheme));
+    std::printf("outputs (%zu): %s%s%s\n", outputs.size(), outputs.front().c_str(),
+                outputs.size() > 2    ? " ... "
+                : outputs.size() == 2 ? " "
+                                      : "",
+                outputs.size() > 1 ? outputs.back().c_str() : "");
+    std::printf("dry run: nothing was written\n");
+}
 
 int run_bake(const BakeFlags& s) {
     auto start = std::chrono::steady_clock::now();
@@ -30,14 +72,47 @@ int run_bake(const BakeFlags& s) {
     device.quiet = s.quiet;
     std::vector<std::string> notes;
     plan.sink.notes = &notes;
-    std::unique_ptr<FrameSink> sink = plan.format->make_sink(plan.sink);
+    std::unique_ptr<FrameSink> sink;
+    std::optional<OutputLock> lock;  // one run per output at a time (exit 1 naming the holder)
+    if (!s.dry_run) {
+        lock.emplace(s.output);
+        sink = plan.format->make_sink(plan.sink);
+    }
 
     std::vector<std::string> paths = expand_inputs(s.inputs);
     std::vector<std::string> warnings;
     PoseSet poses = load_poses(paths, pool, warnings);
+    if (poses.keyframe_count() < 2)
+        throw InputError("at least 2 keyframes are needed to bake, got " +
+                         std::to_string(poses.keyframe_count()) +
+                         " (keybake render draws a single pose)");
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
     FrameRange range = frame_range_for(s.timing, timeline.frame_count());
     double read_seconds = seconds_since(start);
+    if (s.dry_run) {
+        print_dry_run(s.json, poses, timeline, range, scheme,
+                      output_names(*plan.format, s.output, plan.sink.pattern, range));
+        return 0;
+    }
+
+    // Frame files already there: kept (--skip-existing), refused (-n), or left from an
+    // earlier, longer run past this animation's last frame (reported; --clean removes them).
+    std::map<int64_t, std::string> existing;
+    if (plan.sink.pattern) existing = existing_frame_files(*plan.sink.pattern);
+    if (s.no_overwrite)
+        for (const std::string& name :
+             output_names(*plan.format, s.output, plan.sink.pattern, range))
+            if (std::filesystem::exists(name))
+                throw OutputError(name +
+                                  ": exists, and -n/--no-overwrite keeps it (-y replaces it, "
+                                  "--skip-existing writes only the missing frames)");
+    std::vector<std::string> stale;
+    for (const auto& [frame, name] : existing)
+        if (frame >= timeline.frame_count()) stale.push_back(name);
+    int64_t kept = 0;
+    if (s.skip_existing)
+        for (const auto& [frame, name] : existing)
+            kept += frame >= range.first && frame < range.last;
 
     std::unique_ptr<Backend> backend = make_backend(device, poses, pool);
     Progress progress(!s.quiet && isatty(2), "baking");
@@ -47,24 +122,36 @@ int run_bake(const BakeFlags& s) {
 
     BakeTimings timings;
     try {
-        timings = bake(BakeContext{poses, timeline, scheme, range}, *backend, *sink, hooks);
+        BakeContext context{poses, timeline, scheme, range};
+        if (s.skip_existing) context.skip = [&](int64_t f) { return existing.count(f) > 0; };
+        timings = bake(context, *backend, *sink, hooks);
     } catch (const Cancelled& c) {
         progress.clear();
         return report_interrupted(c.signal, sink->outputs().size());
     }
     progress.clear();
     warnings.insert(warnings.end(), notes.begin(), notes.end());
+    if (!stale.empty() && s.clean) {
+        for (const std::string& name : stale) std::filesystem::remove(name);
+    } else if (!stale.empty()) {
+        warnings.push_back(std::to_string(stale.size()) + " frame file(s) of " + s.output +
+                           " from an earlier run lie past this animation's last frame " +
+                           std::to_string(timeline.frame_count() - 1) + " (" + stale.front() +
+                           (stale.size() > 1 ? " ... " + stale.back() : "") +
+                           "): --clean removes them");
+    }
     for (const auto& w : warnings) print_warning(s.quiet, w);
     double total = seconds_since(start);
 
     if (!s.quiet)
         std::fprintf(stderr,
                      "Baked frames %lld..%lld (%lld of %lld) of %zu vertices from %zu keyframes "
-                     "with %s on %s (%d threads) in %.2f s -> %s\n",
+                     "with %s on %s (%d threads) in %.2f s -> %s%s\n",
                      (long long)range.first, (long long)range.last - 1, (long long)range.count(),
                      (long long)timeline.frame_count(), poses.vertex_count(),
                      poses.keyframe_count(), scheme_name(scheme), backend->name().c_str(),
-                     pool.thread_count(), total, s.output.c_str());
+                     pool.thread_count(), total, s.output.c_str(),
+                     kept ? (" (" + std::to_string(kept) + " already there, kept)").c_str() : "");
     if (s.json) {
         nlohmann::json j = {{"frames", range.count()},
                             {"first_frame", range.first},
@@ -80,6 +167,9 @@ int run_bake(const BakeFlags& s) {
                             {"device_note", device.note},
                             {"threads", pool.thread_count()},
                             {"outputs", sink->outputs()},
+                            {"kept_existing", kept},
+                            {"stale_frames", s.clean ? 0 : stale.size()},
+                            {"cleaned", s.clean ? stale.size() : 0},
                             {"warnings", warnings},
                             {"seconds",
                              {{"read", read_seconds},
@@ -108,6 +198,18 @@ Command add_bake_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_flag("--json", s->json, "Print a one-object JSON summary to stdout");
     cmd->add_flag("-q,--quiet", s->quiet, "No messages except errors");
+    cmd->add_flag("-y,--overwrite", s->overwrite, "Replace existing outputs (the default)");
+    cmd->add_flag("-n,--no-overwrite", s->no_overwrite,
+                  "Refuse (exit 1) when an output file already exists");
+    cmd->add_flag("--skip-existing", s->skip_existing,
+                  "One file per frame: keep the frame files already there (complete: writes "
+                  "are atomic) and write only the missing ones; resumes an interrupted bake");
+    cmd->add_flag("--clean", s->clean,
+                  "One file per frame: remove files of the pattern past the animation's last "
+                  "frame (left by an earlier, longer run)");
+    cmd->add_flag("--dry-run", s->dry_run,
+                  "Print the keyframes with their times, the frames and the output names; write "
+                  "nothing (with --json: as JSON)");
     add_timing_options(*cmd, s->timing);
     cmd->add_flag("--ascii", s->ascii, "ASCII PLY instead of binary little-endian")
         ->group("Mesh output");
@@ -124,7 +226,11 @@ Command add_bake_command(CLI::App& app) {
     cmd->add_option("--up", s->up, "Up axis of the poses: y, or z (Blender); glTF is written Y-up")
         ->capture_default_str()
         ->group("glTF output");
-    return {cmd, [s] { return run_bake(*s); }};
+    return {cmd, [s, cmd] {
+                s->given = given_flags(*cmd);
+                s->timing.duration_given = s->given.count("--duration") > 0;
+                return run_bake(*s);
+            }};
 }
 
 }  // namespace kb

@@ -90,7 +90,11 @@ Command add_bench_command(CLI::App& app) {
     cmd->add_flag("--json", s->json, "Print the results as one JSON object");
     cmd->add_option("--threads", s->threads, "CPU threads (default: every core)");
     cmd->add_option("--dir", s->dir, "Directory for the disk benchmarks (default: $TMPDIR)");
-    return {cmd, [s] { return run_bench(*s); }};
+    return {cmd, [s, cmd] {
+                if (given_flags(*cmd).count("--threads"))
+                    check_range("--threads", s->threads, 1, kMaxThreads);
+                return run_bench(*s);
+            }};
 }
 
 }  // namespace kb

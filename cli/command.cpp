@@ -72,6 +72,13 @@ void print_warning(bool quiet, const std::string& text) {
     if (!quiet) std::fprintf(stderr, "Warning: %s\n", text.c_str());
 }
 
+GivenFlags given_flags(const CLI::App& cmd) {
+    GivenFlags given;
+    for (const CLI::Option* o : cmd.get_options())
+        if (o->count() > 0) given.insert(o->get_name());
+    return given;
+}
+
 int report_interrupted(int signal, size_t files_kept) {
     std::fprintf(stderr, "Interrupted (%s): %zu complete output file(s) kept, no partial file\n",
                  signal == SIGTERM ? "SIGTERM" : "SIGINT", files_kept);

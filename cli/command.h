@@ -43,6 +43,9 @@ void install_stop_handlers();
 
 void print_warning(bool quiet, const std::string& text);
 
+// The long names ("--threads") of the options given on `cmd`'s command line.
+GivenFlags given_flags(const CLI::App& cmd);
+
 // The one message for an interrupted run ("Interrupted (SIGINT): 3 complete output file(s)
 // kept, no partial file"); returns its exit code, 128 + signal.
 int report_interrupted(int signal, size_t files_kept);

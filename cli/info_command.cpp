@@ -1,4 +1,5 @@
 // keybake info: counts, bounds, colours and the topology check, for people and scripts.
+// Exit 2 (after the report) when the poses do not share vertices and faces.
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -53,6 +54,11 @@ int run_info(const InfoSettings& s) {
     } else if (paths.size() > 1) {
         std::printf("topology: %s\n", mismatch.empty() ? "all poses share vertices and faces"
                                                        : ("differs: " + mismatch).c_str());
+    }
+    if (!mismatch.empty()) {  // the report is out; the poses cannot be baked together
+        std::fflush(stdout);
+        std::fprintf(stderr, "Error: the poses do not share topology: %s\n", mismatch.c_str());
+        return 2;
     }
     return 0;
 }

@@ -1,5 +1,6 @@
 #include "cli/options.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "core/error.h"
@@ -13,6 +14,13 @@ namespace kb {
 Timeline timeline_for(const TimingSettings& s, size_t keyframes) {
     if (!s.times.empty() && !s.times_file.empty())
         throw InputError("--times and --times-file: give one of them, not both");
+    if (s.duration_given) {
+        check_number("--duration", s.duration, 0, INFINITY, true);
+        if (!s.times.empty() || !s.times_file.empty())
+            throw InputError(std::string("--duration and ") +
+                             (s.times.empty() ? "--times-file" : "--times") +
+                             ": give one of them (the keyframe times fix the duration)");
+    }
     std::vector<double> times;
     if (!s.times.empty()) times = parse_times(s.times, "--times");
     if (!s.times_file.empty()) {
@@ -44,6 +52,34 @@ Scheme scheme_for(const std::string& name) {
     for (const auto& n : scheme_names()) names += " " + n;
     throw InputError("--scheme " + name + ": unknown scheme" + did_you_mean(name, scheme_names()) +
                      " (one of:" + names + ")");
+}
+
+namespace {
+std::string number_text(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", v);
+    return text;
+}
+}  // namespace
+
+void check_range(const char* flag, long long value, long long lo, long long hi) {
+    if (value < lo || value > hi)
+        throw InputError(std::string(flag) + " " + std::to_string(value) +
+                         ": expected a whole number from " + std::to_string(lo) + " to " +
+                         std::to_string(hi));
+}
+
+void check_number(const char* flag, double value, double lo, double hi, bool open) {
+    bool inside =
+        std::isfinite(value) && (open ? value > lo && value < hi : value >= lo && value <= hi);
+    if (inside) return;
+    if (std::isinf(lo) && std::isinf(hi))
+        throw InputError(std::string(flag) + " " + number_text(value) +
+                         ": expected a finite number");
+    std::string range = std::isinf(hi) ? (open ? "above " : "from ") + number_text(lo)
+                        : open ? "above " + number_text(lo) + " and below " + number_text(hi)
+                               : "from " + number_text(lo) + " to " + number_text(hi);
+    throw InputError(std::string(flag) + " " + number_text(value) + ": expected a number " + range);
 }
 
 void check_one_of(const char* flag, const std::string& value,
@@ -104,10 +140,22 @@ BakePlan plan_bake(const BakeFlags& f) {
     check_one_of("--gltf-curve", f.gltf_curve, {"sampled", "exact"});
     check_one_of("--sparse", f.sparse, {"auto", "on", "off"});
     check_one_of("--up", f.up, {"y", "z"});
+    if (f.given.count("--threads")) check_range("--threads", f.threads, 1, kMaxThreads);
     plan.format = find_output_format(f.output, OutputCommand::bake);
     if (!plan.format) throw InputError(unknown_output_message(f.output, OutputCommand::bake));
     plan.sink.path = f.output;
     plan.sink.pattern = output_pattern(*plan.format, f.output);
+    if (f.overwrite && f.no_overwrite)
+        throw InputError("-y/--overwrite and -n/--no-overwrite: give one of them");
+    if (f.skip_existing && f.overwrite)
+        throw InputError(
+            "--skip-existing keeps the frames already there, -y/--overwrite replaces "
+            "them: give one of them");
+    for (auto [given, flag] : {std::pair{f.skip_existing, "--skip-existing"}, {f.clean, "--clean"}})
+        if (given && !plan.sink.pattern)
+            throw InputError(std::string(flag) +
+                             " is for one file per frame (-o frames/frame_%04d.ply " +
+                             "and the like), not " + f.output);
     plan.sink.ascii = f.ascii;
     GltfOptions& g = plan.sink.gltf;
     g.curve = f.gltf_curve == "exact" ? GltfOptions::Curve::exact : GltfOptions::Curve::sampled;

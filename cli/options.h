@@ -6,6 +6,7 @@
 // registration lives in cli/*_command.cpp, and tests/cli/options_test.cpp calls these
 // functions directly.
 #include <initializer_list>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,16 +19,34 @@ namespace kb {
 // --fps --duration --times --times-file --frames (docs/schemes.md#time)
 struct TimingSettings {
     double fps = 30;
-    double duration = 0;  // <= 0: 0.2 s per keyframe interval
+    double duration = 0;  // not given: 0.2 s per keyframe interval
+    bool duration_given = false;
     std::string times, times_file, frames;
 };
-// The timeline for `keyframes` poses (reads --times-file). Throws InputError.
+// The timeline for `keyframes` poses (reads --times-file). Throws InputError for a
+// --duration that is not > 0, --duration together with --times or --times-file, and what
+// make_timeline refuses.
 Timeline timeline_for(const TimingSettings& s, size_t keyframes);
 // --frames over `frame_count` frames. Throws InputError.
 FrameRange frame_range_for(const TimingSettings& s, int64_t frame_count);
 
 // --scheme NAME. Throws InputError naming the schemes (and the closest one).
 Scheme scheme_for(const std::string& name);
+
+// The flags given on the command line, by their long name ("--threads"): a flag whose value
+// has a meaning only when given (--threads 0 is not "every core") is checked only then.
+using GivenFlags = std::set<std::string>;
+
+// A whole-number flag within [lo, hi]: InputError "--threads 0: expected a whole number
+// from 1 to 1024".
+void check_range(const char* flag, long long value, long long lo, long long hi);
+// A number flag that must be finite and within (lo, hi) when `open`, else [lo, hi] (hi may
+// be INFINITY: no upper bound):
+// InputError "--elevation 95: expected a number above -90 and below 90".
+void check_number(const char* flag, double value, double lo, double hi, bool open = false);
+
+// --threads: 1 to kMaxThreads when given (default: every core).
+inline constexpr int kMaxThreads = 1024;
 
 // `value` of an enumerated flag, checked against `names`: InputError "--flag value: expected
 // a, b or c" plus "did you mean" when one is close.
@@ -63,6 +82,12 @@ struct BakeFlags {
     bool ascii = false;
     bool json = false;
     bool quiet = false;
+    bool dry_run = false;
+    bool clean = false;          // remove frames of the pattern past the animation's end
+    bool skip_existing = false;  // keep frame files already there, write only the others
+    bool overwrite = false;      // -y: replace existing outputs (the default, said explicitly)
+    bool no_overwrite = false;   // -n: refuse when an output exists
+    GivenFlags given;
 };
 
 // What bake's flags ask for, checked: everything that can be known before a pose is read.

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/thread_pool.h"
 #include "io/inputs.h"
+#include "io/output_lock.h"
 #include "render/plugin_loader.h"
 #include "render/render_job.h"
 
@@ -31,6 +32,7 @@ int run_render(const RenderFlags& s) {
     // Everything that can be checked before reading the poses is checked first.
     RenderJob job = plan_render(s);
     DeviceChoice device = choose_device(s.device);
+    OutputLock lock(s.output.empty() ? s.contact_sheet : s.output);  // one run per output
     auto render = reinterpret_cast<RenderEntry>(
         render_plugin_symbol(kRenderEntryName));  // a missing renderer fails fast (exit 3)
 
@@ -196,7 +198,11 @@ Command add_render_command(CLI::App& app) {
         ->group(sheet);
     cmd->add_option("--sheet-columns", s->sheet_columns, "Cells per row (default: about square)")
         ->group(sheet);
-    return {cmd, [s] { return run_render(*s); }};
+    return {cmd, [s, cmd] {
+                s->given = given_flags(*cmd);
+                s->timing.duration_given = s->given.count("--duration") > 0;
+                return run_render(*s);
+            }};
 }
 
 }  // namespace kb

@@ -74,7 +74,22 @@ RenderJob plan_render(const RenderFlags& s) {
     if (!(s.fov > 1 && s.fov < 170)) throw InputError("--fov: degrees, between 1 and 170");
     if (s.png_compression < 0 || s.png_compression > 9)
         throw InputError("--png-compression: 0 (fastest) to 9 (smallest)");
-    if (s.turntable < 0) throw InputError("--turntable: a frame count >= 1");
+    auto given = [&](const char* flag) { return s.given.count(flag) > 0; };
+    if (given("--threads")) check_range("--threads", s.threads, 1, kMaxThreads);
+    if (given("--encode-threads"))
+        check_range("--encode-threads", s.encode_threads, 1, kMaxThreads);
+    if (given("--sheet-columns")) check_range("--sheet-columns", s.sheet_columns, 1, 1024);
+    if (given("--turntable") && s.turntable < 1)
+        throw InputError("--turntable " + std::to_string(s.turntable) +
+                         ": a frame count, 1 or more (the frames of one orbit)");
+    if (given("--pose") && s.pose < 0)
+        throw InputError("--pose " + std::to_string(s.pose) +
+                         ": a keyframe index, 0 for the first pose");
+    if (given("--time")) check_number("--time", s.time, -INFINITY, INFINITY);
+    if (given("--camera-distance"))
+        check_number("--camera-distance", s.camera_distance, 0, INFINITY, true);
+    check_number("--elevation", s.elevation, -90, 90, true);
+    check_number("--azimuth", s.azimuth, -INFINITY, INFINITY);
     if (s.animate && s.turntable == 0)
         throw InputError(
             "--animate goes with --turntable N (the camera orbits while the "

@@ -36,6 +36,7 @@ struct RenderFlags {
     int encode_threads = 0;
     std::string sheet_cell = "240x320";
     int sheet_columns = 0;
+    GivenFlags given;
 };
 
 // Everything about the job that can be known before a pose is read: output type, image,

@@ -92,16 +92,18 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
     const bool blend = sink.needs_positions();
     const size_t m = poses.vertex_count();
 
-    // Two blend buffers: the sink reads `latest` (frame f-1) while frame f is blended into
-    // the other one. A frame that repeats the previous weights reuses `latest`.
+    // Two blend buffers: the sink reads `latest` (the last frame handed over) while the next
+    // frame is blended into the other one. A frame that repeats the weights of `latest`
+    // reuses it. Each frame handed to the writer has its own slot of weights, alternating.
     std::vector<float> positions[2], colors[2];
     if (blend)
         for (int b = 0; b < 2; ++b) {
             positions[b].resize(3 * m);
             if (poses.blends_colors()) colors[b].resize(4 * m);
         }
-    FrameWeights frames[2];  // frame f's weights in frames[f % 2]
-    int latest = -1;
+    FrameWeights frames[2];
+    int slot = 0, latest = -1;
+    std::vector<KeyWeight> latest_weights;
 
     BakeTimings timings;
     sink.begin(context);
@@ -111,20 +113,23 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
     const int64_t total = context.range.count();
     for (int64_t f = context.range.first; f < context.range.last; ++f) {
         if (hooks.cancel && hooks.cancel->load()) throw Cancelled{hooks.cancel->load()};
-        FrameWeights& frame = frames[f % 2];
+        if (context.skip && context.skip(f)) continue;
+        FrameWeights& frame = frames[slot];
+        slot ^= 1;  // the write in flight (if any) holds the other slot
         frame = frame_weights(context, f);
         if (!blend) {
             auto start = std::chrono::steady_clock::now();
             sink.write_frame(Frame{f, frame.time, frame.weights, nullptr, nullptr});
             timings.write += seconds_since(start);
         } else {
-            if (latest < 0 || !same_weights(frame.weights, frames[(f + 1) % 2].weights)) {
+            if (latest < 0 || !same_weights(frame.weights, latest_weights)) {
                 int next = latest < 0 ? 0 : 1 - latest;
                 auto start = std::chrono::steady_clock::now();
                 backend.blend(frame.weights, positions[next].data(),
                               colors[next].empty() ? nullptr : colors[next].data());
                 timings.blend += seconds_since(start);
                 latest = next;
+                latest_weights = frame.weights;
             }
             const float* p = positions[latest].data();
             const float* c = poses.frame_colors(colors[latest].data());

@@ -26,6 +26,8 @@ struct BakeContext {
     // Set for frames that are not the timeline's (turntables, stills): what frame f shows.
     // Empty: frame f is the timeline's, weighted by the scheme.
     std::function<FrameWeights(int64_t)> frame_at = {};
+    // Set: frames for which it is true are neither blended nor written (--skip-existing).
+    std::function<bool(int64_t)> skip = {};
 };
 
 struct Frame {

@@ -55,8 +55,7 @@ std::vector<double> uniform_key_times(size_t keyframes, double duration) {
 
 Timeline make_timeline(size_t keyframes, double duration, const std::vector<double>& times,
                        double fps, const TimingNames& names) {
-    if (keyframes < 2)
-        throw InputError("at least 2 keyframes are needed, got " + std::to_string(keyframes));
+    if (keyframes < 1) throw InputError("no keyframes");
     if (!std::isfinite(fps) || fps <= 0)
         throw InputError(names.fps + " must be a finite number greater than 0, got " +
                          number_text(fps));
@@ -67,7 +66,8 @@ Timeline make_timeline(size_t keyframes, double duration, const std::vector<doub
         if (!std::isfinite(duration))
             throw InputError(names.duration + " must be a finite number, got " +
                              number_text(duration));
-        tl.key_times = uniform_key_times(keyframes, duration);
+        tl.key_times = keyframes == 1 ? std::vector<double>{0.0}  // one frame, t = 0
+                                      : uniform_key_times(keyframes, duration);
     } else {
         if (times.size() != keyframes)
             throw InputError(names.times + " has " + std::to_string(times.size()) + " values for " +

@@ -27,8 +27,9 @@ struct TimingNames {
 };
 
 // Builds and validates a timeline. `times` empty -> uniform over `duration` (<= 0 means
-// the default). Throws InputError for p < 2, a wrong count, non-increasing or non-finite
-// times, or fps that is not a finite number > 0 (or too large to count frames).
+// the default). One keyframe is a timeline of one frame (t = 0, or its time); callers that
+// interpolate need two. Throws InputError for no keyframes, a wrong count, non-increasing or
+// non-finite times, or fps that is not a finite number > 0 (or too large to count frames).
 Timeline make_timeline(size_t keyframes, double duration, const std::vector<double>& times,
                        double fps, const TimingNames& names = {});
 

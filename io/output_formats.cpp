@@ -50,7 +50,7 @@ const OutputFormat kFormats[] = {
      true, false, false, make_glb},
     {"gltf", ".gltf", "anim.gltf",
      "glTF 2.0 JSON plus a .bin buffer beside it (same content as .glb)", C::bake, F::one, true,
-     false, false, make_gltf},
+     false, false, make_gltf, gltf_buffer_path},
     {"ply", ".ply", "frames/frame_%04d.ply",
      "one PLY mesh per frame (binary little-endian, or --ascii)", C::bake, F::per_frame, true,
      false, false, make_ply},
@@ -60,7 +60,7 @@ const OutputFormat kFormats[] = {
      F::per_frame, true, false, false, make_obj},
     {"pc2", ".pc2", "anim.pc2",
      "PC2 point cache (Blender's Mesh Cache modifier) plus the rest mesh as .ply", C::bake, F::one,
-     false, false, false, make_pc2},
+     false, false, false, make_pc2, pc2_rest_mesh_path},
     {"png", ".png", "frames/frame_%04d.png",
      "PNG images, one per frame (or still.png for one frame)", C::render, F::either, true, false,
      false, nullptr},
@@ -112,6 +112,18 @@ std::optional<FramePattern> output_pattern(const OutputFormat& format, const std
                          " per frame needs a frame number field, e.g. frame_%04d" +
                          format.extension);
     return pattern;
+}
+
+std::vector<std::string> output_names(const OutputFormat& format, const std::string& path,
+                                      const std::optional<FramePattern>& pattern,
+                                      FrameRange range) {
+    std::vector<std::string> names;
+    if (pattern)
+        for (int64_t f = range.first; f < range.last; ++f) names.push_back(pattern->format(f));
+    else
+        names.push_back(path);
+    if (format.companion) names.push_back(format.companion(path));
+    return names;
 }
 
 std::unique_ptr<FrameSink> make_output_sink(SinkOptions options) {

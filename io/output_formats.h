@@ -44,6 +44,8 @@ struct OutputFormat {
     // The writer, for bake outputs; null for render outputs (the renderer makes those).
     // Throws InputError when the options do not fit the type (no frame field, ...).
     std::unique_ptr<FrameSink> (*make_sink)(const SinkOptions& options);
+    // The file written beside `path` (.gltf: its .bin; .pc2: the rest mesh), or null.
+    std::string (*companion)(const std::string& path) = nullptr;
 };
 
 // The whole table, in the order help and --version list it.
@@ -64,6 +66,11 @@ std::string unknown_output_message(const std::string& path, OutputCommand comman
 // file per frame (InputError "…: one mesh per frame needs a frame number field, e.g.
 // frame_%04d.ply"); optional where either fits. Throws InputError for a malformed field.
 std::optional<FramePattern> output_pattern(const OutputFormat& format, const std::string& path);
+
+// Every file a run to `path` of `format` writes for frames [range): the frame files in order
+// (or the one file), then its companion. What --dry-run lists.
+std::vector<std::string> output_names(const OutputFormat& format, const std::string& path,
+                                      const std::optional<FramePattern>& pattern, FrameRange range);
 
 // The bake writer for `options.path` (parses its frame field). Throws InputError for a type
 // bake does not write, or options the type cannot take.

@@ -117,7 +117,8 @@ TEST(CliInfo, JsonHasCountsBoundsColoursAndTopology) {
     other.face_indices = {0, 1, 2};
     test::write_test_ply(d + "/z.ply", other);
     r = run_keybake({"info", d, "--json"});
-    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_EQ(r.code, 2) << r.err;  // the report, then exit 2: these poses cannot be baked
+    EXPECT_EQ(r.err.rfind("Error: the poses do not share topology: ", 0), 0u) << r.err;
     j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["topology_match"], false);
     EXPECT_NE(j["topology_note"].get<std::string>().find("z.ply: vertex count 3 vs 4"),

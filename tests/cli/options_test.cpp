@@ -3,6 +3,7 @@
 // plan or one InputError out. The binary tests keep exit codes and end-to-end behaviour.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -154,12 +155,56 @@ TEST(PlanBake, BadValuesNameTheFlagAndTheChoices) {
               std::string::npos);
 }
 
+TEST(PlanBake, ThreadsOnlyWhenGivenAndInRange) {
+    BakeFlags f = bake_flags("a.glb");
+    f.threads = 0;
+    EXPECT_NO_THROW(plan_bake(f));  // not given: every core
+    f.given = {"--threads"};
+    EXPECT_EQ(input_error([&] { plan_bake(f); }),
+              "--threads 0: expected a whole number from 1 to 1024");
+    f.threads = -1;
+    EXPECT_EQ(input_error([&] { plan_bake(f); }),
+              "--threads -1: expected a whole number from 1 to 1024");
+    f.threads = 10000;
+    EXPECT_EQ(input_error([&] { plan_bake(f); }),
+              "--threads 10000: expected a whole number from 1 to 1024");
+    f.threads = 3;
+    EXPECT_NO_THROW(plan_bake(f));
+}
+
+TEST(CheckNumber, RangesAndNonFiniteValues) {
+    EXPECT_NO_THROW(check_number("--elevation", 89.5, -90, 90, true));
+    EXPECT_EQ(input_error([] { check_number("--elevation", 90, -90, 90, true); }),
+              "--elevation 90: expected a number above -90 and below 90");
+    EXPECT_EQ(input_error([] { check_number("--duration", -2, 0, INFINITY, true); }),
+              "--duration -2: expected a number above 0");
+    EXPECT_EQ(input_error([] { check_number("--time", NAN, -INFINITY, INFINITY); }),
+              "--time nan: expected a finite number");
+    EXPECT_EQ(input_error([] { check_number("--fov", 0.5, 1, 170); }),
+              "--fov 0.5: expected a number from 1 to 170");
+}
+
 TEST(CheckOneOf, AcceptsOnlyTheNames) {
     EXPECT_NO_THROW(check_one_of("--shading", "flat", {"smooth", "flat"}));
     EXPECT_EQ(input_error([] {
                   check_one_of("--shading", "", {"smooth", "flat"});
               }),
               "--shading : expected smooth or flat");
+}
+
+TEST(Timing, DurationMustBePositiveAndNotWithTimes) {
+    TimingSettings t;
+    t.duration = 0;
+    EXPECT_NO_THROW(timeline_for(t, 3));  // not given: the default pace
+    t.duration_given = true;
+    EXPECT_EQ(input_error([&] { timeline_for(t, 3); }), "--duration 0: expected a number above 0");
+    t.duration = -2;
+    EXPECT_EQ(input_error([&] { timeline_for(t, 3); }), "--duration -2: expected a number above 0");
+    t.duration = 1;
+    EXPECT_EQ(timeline_for(t, 3).key_times.back(), 1.0);
+    t.times = "0,0.5,2";
+    EXPECT_EQ(input_error([&] { timeline_for(t, 3); }),
+              "--duration and --times: give one of them (the keyframe times fix the duration)");
 }
 
 TEST(Timing, MessagesNameTheFlags) {
@@ -224,6 +269,33 @@ TEST(PlanRender, ChecksBeforeAnyPoseIsRead) {
               }),
               "--time and --pose: give one of them");
     EXPECT_EQ(with([](RenderFlags& f) { f.sheet_cell = "8x8"; }).rfind("--sheet-cell 8x8", 0), 0u);
+}
+
+TEST(PlanRender, ValuesThatMeanSomethingOnlyWhenGiven) {
+    auto given = [](const char* flag, void (*set)(RenderFlags&)) {
+        RenderFlags f = render_flags("f_%d.png");
+        set(f);
+        f.given = {flag};
+        return input_error([&] { plan_render(f); });
+    };
+    EXPECT_EQ(given("--pose", [](RenderFlags& f) { f.pose = -1; }),
+              "--pose -1: a keyframe index, 0 for the first pose");
+    EXPECT_EQ(given("--turntable", [](RenderFlags& f) { f.turntable = 0; }),
+              "--turntable 0: a frame count, 1 or more (the frames of one orbit)");
+    EXPECT_EQ(given("--threads", [](RenderFlags& f) { f.threads = 0; }),
+              "--threads 0: expected a whole number from 1 to 1024");
+    EXPECT_EQ(given("--encode-threads", [](RenderFlags& f) { f.encode_threads = 5000; }),
+              "--encode-threads 5000: expected a whole number from 1 to 1024");
+    EXPECT_EQ(given("--sheet-columns", [](RenderFlags& f) { f.sheet_columns = 0; }),
+              "--sheet-columns 0: expected a whole number from 1 to 1024");
+    EXPECT_EQ(given("--camera-distance", [](RenderFlags& f) { f.camera_distance = 0; }),
+              "--camera-distance 0: expected a number above 0");
+    EXPECT_EQ(given("--time", [](RenderFlags& f) { f.time = INFINITY; }),
+              "--time inf: expected a finite number");
+    EXPECT_EQ(given("--elevation", [](RenderFlags& f) { f.elevation = -90; }),
+              "--elevation -90: expected a number above -90 and below 90");
+    RenderFlags defaults = render_flags("f_%d.png");  // none given: the defaults are fine
+    EXPECT_NO_THROW(plan_render(defaults));
 }
 
 TEST(PlanRender, FitToPosesChecksPoseTimeAndStill) {

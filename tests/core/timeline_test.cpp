@@ -73,11 +73,12 @@ TEST(Timeline, ExplicitTimesIgnoreTheDuration) {
     EXPECT_EQ(tl.frame_count(), 13);
 }
 
-TEST(Timeline, RejectsTooFewKeyframes) {
-    expect_input_error([] { make_timeline(1, 0, {}, 30); },
-                       "at least 2 keyframes are needed, got 1");
-    expect_input_error([] { make_timeline(0, 0, {}, 30); },
-                       "at least 2 keyframes are needed, got 0");
+TEST(Timeline, OneKeyframeIsOneFrame) {
+    Timeline one = make_timeline(1, 0, {}, 30);
+    EXPECT_EQ(one.key_times, (std::vector<double>{0.0}));
+    EXPECT_EQ(one.frame_count(), 1);
+    EXPECT_EQ(make_timeline(1, 0, {2.5}, 24).frame_time(0), 2.5);
+    expect_input_error([] { make_timeline(0, 0, {}, 30); }, "no keyframes");
 }
 
 TEST(Timeline, RejectsAWrongTimesCount) {

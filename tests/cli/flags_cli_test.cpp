@@ -1,0 +1,219 @@
+// Flags that say what they do, through the keybake binary: values out of range and flags
+// that contradict each other are exit 2 with one line and nothing written; --dry-run lists
+// what a run would read and write; one pose is enough to render and to inspect.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "io/output_formats.h"
+#include "tests/support/fixtures.h"
+
+namespace kb {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_keybake;
+
+// `poses` small poses of a tetrahedron in a fresh directory.
+std::string tetra_dir(const std::string& name, size_t poses = 3) {
+    std::string dir = test::scratch_dir(name);
+    for (size_t k = 0; k < poses; ++k) {
+        Mesh m;
+        float s = 1.0f + 0.1f * float(k);
+        m.positions = {0, 0, 0, s, 0, 0, 0, s, 0, 0, 0, s};
+        m.face_offsets = {0, 3, 6, 9, 12};
+        m.face_indices = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+        test::write_test_ply(dir + "/t" + std::to_string(k) + ".ply", m);
+    }
+    return dir;
+}
+
+size_t lines(const std::string& text) {
+    return size_t(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(FlagsCli, OutOfRangeAndContradictoryValuesAreOneLineExit2) {
+    std::string d = tetra_dir("flags_range");
+    const std::string out = d + "/out";
+    const std::vector<std::vector<std::string>> cases = {
+        {"--duration", "-2"}, {"--duration", "0"},    {"--duration", "1", "--times", "0,0.5,1"},
+        {"--threads", "-1"},  {"--threads", "10000"}, {"--threads", "0"},
+        {"--fps", "0"},       {"--device", "gpu"},    {"--sparse", "yes"},
+    };
+    for (const auto& extra : cases)
+        for (const std::string& o : test::every_bake_output(out)) {
+            std::vector<std::string> args = {"bake", d, "-o", o};
+            args.insert(args.end(), extra.begin(), extra.end());
+            auto r = run_keybake(args);
+            EXPECT_EQ(r.code, 2) << extra[0] << " " << o << ": " << r.err;
+            EXPECT_EQ(lines(r.err), 1u) << r.err;
+            EXPECT_EQ(r.err.rfind("Error: " + extra[0], 0), 0u) << r.err;
+            EXPECT_FALSE(fs::exists(out)) << extra[0] << " wrote " << out;
+        }
+}
+
+TEST(FlagsCli, MistypedFlagGetsDidYouMean) {
+    std::string d = tetra_dir("flags_typo");
+    auto r = run_keybake({"bake", d, "-o", d + "/a.glb", "--shceme", "linear"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--shceme (did you mean \"--scheme\"?)"), std::string::npos) << r.err;
+    r = run_keybake({"bkae", d});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("(did you mean \"bake\"?)"), std::string::npos) << r.err;
+}
+
+TEST(FlagsCli, VersionListsEveryOutputOfTheTable) {
+    auto r = run_keybake({"--version"});
+    ASSERT_EQ(r.code, 0);
+    for (const OutputFormat& f : output_formats()) {
+#ifndef KEYBAKE_HAS_RENDER
+        if (f.command == OutputCommand::render) continue;
+#endif
+        EXPECT_NE(r.out.find(std::string(" ") + f.name), std::string::npos) << f.name << r.out;
+    }
+}
+
+TEST(FlagsCli, DryRunListsKeyframesFramesAndOutputsWritingNothing) {
+    std::string d = tetra_dir("flags_dry");
+    const std::string out = d + "/out";
+    auto r = run_keybake({"bake", d, "-o", out + "/f_%03d.ply", "--dry-run", "--json", "--frames",
+                          "2:5", "--times", "0,0.5,2"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["dry_run"], true);
+    ASSERT_EQ(j["keyframes"].size(), 3u);
+    EXPECT_EQ(j["keyframes"][2]["time"], 2.0);
+    EXPECT_EQ(j["keyframes"][1]["path"], d + "/t1.ply");
+    EXPECT_EQ(j["frames"], 3);
+    EXPECT_EQ(j["total_frames"], 61);
+    EXPECT_EQ(j["outputs"],
+              (nlohmann::json{out + "/f_002.ply", out + "/f_003.ply", out + "/f_004.ply"}));
+    EXPECT_FALSE(fs::exists(out));
+
+    r = run_keybake({"bake", d, "-o", out + "/anim.gltf", "--dry-run", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["outputs"],
+              (nlohmann::json{out + "/anim.gltf", out + "/anim.bin"}));
+    r = run_keybake({"bake", d, "-o", out + "/anim.pc2", "--dry-run"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("outputs (2): " + out + "/anim.pc2 " + out + "/anim.ply"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("nothing was written"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(FlagsCli, OnePoseIsEnoughToInspectAndRenderNotToBake) {
+    std::string d = tetra_dir("flags_one", 1);
+    auto r = run_keybake({"info", d});
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = run_keybake({"bake", d, "-o", d + "/out/a.glb"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err,
+              "Error: at least 2 keyframes are needed to bake, got 1 (keybake render draws a "
+              "single pose)\n");
+#ifdef KEYBAKE_HAS_RENDER
+    r = run_keybake(
+        {"render", d, "-o", d + "/out/still.png", "--width", "64", "--height", "48", "-q"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(d + "/out/still.png"));
+    r = run_keybake({"render", d, "-o", d + "/out/turn_%02d.png", "--turntable", "4", "--width",
+                     "64", "--height", "48", "-q"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(d + "/out/turn_03.png"));
+#endif
+}
+
+TEST(FlagsCli, StaleFramesAreReportedCleanedAndExistingOnesKept) {
+    std::string d = tetra_dir("flags_stale");
+    const std::string pattern = d + "/out/f_%03d.ply";
+    ASSERT_EQ(run_keybake({"bake", d, "-o", pattern, "--fps", "60", "-q"}).code, 0);  // 0..24
+    auto r = run_keybake({"bake", d, "-o", pattern, "--json"});  // 30 fps: frames 0..12
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("Warning: 12 frame file(s) of " + pattern +
+                         " from an earlier run lie past this animation's last frame 12 (" + d +
+                         "/out/f_013.ply ... " + d + "/out/f_024.ply): --clean removes them"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["stale_frames"], 12);
+    EXPECT_TRUE(fs::exists(d + "/out/f_024.ply"));
+    fs::path unrelated = d + "/out/f_024.ply.txt";
+    test::write_file(unrelated, "not a frame");
+    r = run_keybake({"bake", d, "-o", pattern, "--clean", "--json", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["cleaned"], 12);
+    EXPECT_FALSE(fs::exists(d + "/out/f_013.ply"));
+    EXPECT_TRUE(fs::exists(d + "/out/f_012.ply"));
+    EXPECT_TRUE(fs::exists(unrelated));  // only files of the pattern go
+
+    // --skip-existing writes only what is missing, and says so.
+    const std::string kept = test::read_file(d + "/out/f_004.ply");
+    fs::remove(d + "/out/f_005.ply");
+    fs::remove(d + "/out/f_009.ply");
+    test::write_file(d + "/out/f_004.ply", "kept as it is");
+    r = run_keybake({"bake", d, "-o", pattern, "--skip-existing", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["kept_existing"], 11);
+    EXPECT_EQ(j["outputs"], (nlohmann::json{d + "/out/f_005.ply", d + "/out/f_009.ply"}));
+    EXPECT_NE(r.err.find("(11 already there, kept)"), std::string::npos) << r.err;
+    EXPECT_EQ(test::read_file(d + "/out/f_004.ply"), "kept as it is");
+    EXPECT_EQ(test::read_file(d + "/out/f_005.ply").size(), kept.size());
+
+    // -n refuses an existing output, -y (the default) replaces it.
+    r = run_keybake({"bake", d, "-o", pattern, "-n"});
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.err.rfind("Error: " + d + "/out/f_000.ply: exists, and -n/--no-overwrite", 0), 0u)
+        << r.err;
+    EXPECT_EQ(run_keybake({"bake", d, "-o", pattern, "-y", "-q"}).code, 0);
+    EXPECT_EQ(test::read_file(d + "/out/f_004.ply"), kept);
+    for (const std::vector<std::string>& bad :
+         {std::vector<std::string>{"-y", "-n"}, {"-y", "--skip-existing"}}) {
+        std::vector<std::string> args = {"bake", d, "-o", pattern};
+        args.insert(args.end(), bad.begin(), bad.end());
+        EXPECT_EQ(run_keybake(args).code, 2) << bad[1];
+    }
+    r = run_keybake({"bake", d, "-o", d + "/out/a.glb", "--skip-existing"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--skip-existing is for one file per frame"), std::string::npos);
+}
+
+TEST(FlagsCli, SecondRunOnTheSameOutputFailsAtOnceNamingTheFirst) {
+    std::string d = tetra_dir("flags_lock");
+    const std::string pattern = d + "/out/f_%06d.ply";
+    // The first run: many small frames, long enough to be caught mid-run.
+    std::vector<std::string> args = {KEYBAKE_EXE, "bake", d, "-o", pattern, "--fps", "50000", "-q"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t first = fork();
+    ASSERT_GE(first, 0);
+    if (first == 0) {
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    auto r = run_keybake({"bake", d, "-o", pattern, "--fps", "30"});
+    int status = 0;
+    bool first_still_running = waitpid(first, &status, WNOHANG) == 0;
+    if (first_still_running) {
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_EQ(r.err, "Error: " + pattern + ": another keybake (pid " + std::to_string(first) +
+                             ") is writing this output now; wait for it to finish, or write "
+                             "elsewhere\n");
+        waitpid(first, &status, 0);
+    }
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    if (!first_still_running) GTEST_SKIP() << "the first run ended before the second started";
+    // Once the first is done, the output is free again.
+    EXPECT_EQ(run_keybake({"bake", d, "-o", pattern, "--fps", "30", "-q", "--clean"}).code, 0);
+}
+
+}  // namespace
+}  // namespace kb
