@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/thread_pool.h"
 #include "io/frame_files.h"
+#include "io/frame_pattern.h"
 #include "io/inputs.h"
 #include "io/output_formats.h"
 #include "io/output_lock.h"
@@ -79,7 +80,9 @@ int run_bake(const BakeFlags& s) {
         sink = plan.format->make_sink(plan.sink);
     }
 
-    std::vector<std::string> paths = expand_inputs(s.inputs);
+    std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
+    if (plan.format->companion) own.push_back(plan.format->companion(s.output));
+    std::vector<std::string> paths = input_paths(s.inputs, s.ext, own);
     std::vector<std::string> warnings;
     PoseSet poses = load_poses(paths, pool, warnings);
     if (poses.keyframe_count() < 2)
@@ -88,6 +91,7 @@ int run_bake(const BakeFlags& s) {
                          " (keybake render draws a single pose)");
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
     FrameRange range = frame_range_for(s.timing, timeline.frame_count());
+    if (plan.sink.pattern) check_frame_field_fits(*plan.sink.pattern, range.last - 1, s.output);
     double read_seconds = seconds_since(start);
     if (s.dry_run) {
         print_dry_run(s.json, poses, timeline, range, scheme,
@@ -190,6 +194,9 @@ Command add_bake_command(CLI::App& app) {
         ->required();
     cmd->add_option("-o,--output", s->output, output_examples(OutputCommand::bake, " | ", " | "))
         ->required();
+    cmd->add_option("--ext", s->ext,
+                    "The pose type read from directories (ply, off, obj, stl, om) when one holds "
+                    "several");
     add_scheme_option(*cmd, s->scheme);
     cmd->add_option("--device", s->device, "auto, cpu or cuda")->capture_default_str();
     cmd->add_option("--threads", s->threads, "CPU threads (default: every core)");

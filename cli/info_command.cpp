@@ -13,11 +13,12 @@ namespace {
 
 struct InfoSettings {
     std::vector<std::string> inputs;
+    std::string ext;
     bool json = false;
 };
 
 int run_info(const InfoSettings& s) {
-    std::vector<std::string> paths = expand_inputs(s.inputs);
+    std::vector<std::string> paths = input_paths(s.inputs, s.ext, {});
     nlohmann::json poses = nlohmann::json::array();
     Mesh first;
     std::string mismatch;
@@ -70,6 +71,7 @@ Command add_info_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("info", "Print counts, bounds and colours of the poses");
     cmd->add_option("POSE", s->inputs, "Pose files, directories or @list.txt")->required();
     cmd->add_flag("--json", s->json, "Print JSON to stdout");
+    cmd->add_option("--ext", s->ext, "The pose type read from directories when one holds several");
     return {cmd, [s] { return run_info(*s); }};
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/suggest.h"
+#include "io/inputs.h"
 #ifdef KEYBAKE_HAS_CUDA
 #include "cuda/cuda_backend.h"
 #endif
@@ -40,6 +41,15 @@ Timeline timeline_for(const TimingSettings& s, size_t keyframes) {
         times = parse_times(text, s.times_file);
     }
     return make_timeline(keyframes, s.duration, times, s.fps, {"--fps", "--duration", "--times"});
+}
+
+std::vector<std::string> input_paths(const std::vector<std::string>& inputs, const std::string& ext,
+                                     const std::vector<std::string>& outputs) {
+    InputOptions options;
+    options.ext = ext;
+    for (const std::string& o : outputs)
+        if (!o.empty()) options.exclude.push_back(o);
+    return expand_inputs(inputs, options);
 }
 
 FrameRange frame_range_for(const TimingSettings& s, int64_t frame_count) {

@@ -27,6 +27,11 @@ struct TimingSettings {
 // --duration that is not > 0, --duration together with --times or --times-file, and what
 // make_timeline refuses.
 Timeline timeline_for(const TimingSettings& s, size_t keyframes);
+// The inputs of a run (io/inputs.h): files, directories (one pose type, or --ext), @lists,
+// never the run's own outputs `outputs`.
+std::vector<std::string> input_paths(const std::vector<std::string>& inputs, const std::string& ext,
+                                     const std::vector<std::string>& outputs);
+
 // --frames over `frame_count` frames. Throws InputError.
 FrameRange frame_range_for(const TimingSettings& s, int64_t frame_count);
 
@@ -69,6 +74,7 @@ DeviceChoice choose_device(const std::string& device, int cuda_block = 256);
 // keybake bake's flags as parsed.
 struct BakeFlags {
     std::vector<std::string> inputs;
+    std::string ext;  // --ext: the pose type read from directories
     std::string output;
     TimingSettings timing;
     std::string scheme = "bezier2";

@@ -16,6 +16,7 @@
 #include "core/bake.h"
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "io/frame_pattern.h"
 #include "io/inputs.h"
 #include "io/output_lock.h"
 #include "render/plugin_loader.h"
@@ -37,12 +38,13 @@ int run_render(const RenderFlags& s) {
         render_plugin_symbol(kRenderEntryName));  // a missing renderer fails fast (exit 3)
 
     ThreadPool pool(s.threads);
-    std::vector<std::string> paths = expand_inputs(s.inputs);
+    std::vector<std::string> paths = input_paths(s.inputs, s.ext, {s.output, s.contact_sheet});
     std::vector<std::string> warnings;
     PoseSet poses = load_poses(paths, pool, warnings);
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
     const int64_t count = timeline.frame_count();
     fit_render_to_poses(job, s, poses, timeline);
+    if (job.pattern) check_frame_field_fits(*job.pattern, job.range.last - 1, s.output);
     double read_seconds = seconds_since(start);
 
     std::unique_ptr<Backend> backend = make_backend(device, poses, pool);
@@ -115,6 +117,9 @@ Command add_render_command(CLI::App& app) {
     cmd->add_option("POSE", s->inputs, "Pose files, directories (natural order) or @list.txt")
         ->required();
     cmd->add_option("-o,--output", s->output, output_examples(OutputCommand::render, " | ", " | "));
+    cmd->add_option("--ext", s->ext,
+                    "The pose type read from directories (ply, off, obj, stl, om) when one holds "
+                    "several");
     cmd->add_option("--contact-sheet", s->contact_sheet,
                     "Also write every keyframe in a labelled grid to this PNG");
     add_scheme_option(*cmd, s->scheme);

@@ -14,6 +14,7 @@ namespace kb {
 
 struct RenderFlags {
     std::vector<std::string> inputs;
+    std::string ext;  // --ext: the pose type read from directories
     std::string output, contact_sheet;
     TimingSettings timing;
     std::string scheme = "bezier2";

@@ -127,6 +127,14 @@ private:
     void note_limits() {
         const PoseSet& poses = *poses_;
         const size_t targets = target_count();
+        // Which readers take a compressed file (docs/gltf.md#compression---compress): a tool
+        // without a meshopt decoder refuses it, so say so where the file is written.
+        if (options_.compress)
+            note(path_ +
+                 ": written with EXT_meshopt_compression and KHR_mesh_quantization, which "
+                 "three.js (with a meshopt decoder), Babylon.js 5+ and recent gltfpack read; "
+                 "Blender's importer (3.4 through 5.1) does not: bake without --compress for "
+                 "Blender");
         if (options_.compress && options_.sparse == GltfOptions::Sparse::on)
             note(path_ +
                  ": --sparse on does not apply with --compress; the targets are dense "

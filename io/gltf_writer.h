@@ -36,7 +36,10 @@ struct GltfOptions {
 // have no faces. Non-fatal problems are appended to *notes (when not null) as one line of
 // text each, without a prefix (print them as "Warning: <note>"), during begin() and
 // finish(): an exact curve that fell back to sampled keys, more than 64 morph targets,
-// colours that differ between poses (only pose 0's are written), --sparse on with --compress.
+// colours that differ between poses (only pose 0's are written), --sparse on with --compress,
+// and, on every --compress file, which readers take it (Blender's importer does not).
+// The notes name CLI flags (--gltf-curve, --sparse, --compress, --fps) because GltfOptions
+// mirrors those flags one to one and a note is read next to the command that was typed.
 std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfOptions& options,
                                             std::vector<std::string>* notes);
 

@@ -15,11 +15,39 @@ bool natural_less(const std::string& a, const std::string& b);
 // True for the extensions keybake reads (.ply .off .obj .stl .om, any case).
 bool is_pose_file(const std::string& path);
 
+// What expand_inputs picks from a directory, and what it never takes.
+struct InputOptions {
+    // The one pose type read from directories: "ply", ".ply", ".PLY" (any case, dot or
+    // not). Empty: a directory must hold a single pose type. Files named on the command line
+    // or in a list are not filtered by it.
+    std::string ext;
+    // What this run writes: output paths ("anim.glb", "anim.ply") and frame patterns
+    // ("frames/frame_%04d.ply", "frames/frame_####.ply"). A file that is one of them (see
+    // is_output_of) is never an input, wherever it comes from: directory, list or command line.
+    std::vector<std::string> exclude;
+};
+
 // Each argument is a file (kept as is), a directory (its pose files in natural order, not
-// recursive) or @list.txt (one path per line; blank lines and '#' comments skipped;
-// relative paths are relative to the list's directory). Order is the order given.
-// Throws InputError for a missing file, an empty directory or an unreadable list.
-std::vector<std::string> expand_inputs(const std::vector<std::string>& args);
+// recursive; names starting with '.' skipped) or @list.txt (one path per line; blank lines and
+// '#' comments skipped; relative paths are relative to the list's directory). Order is the
+// order given. Files that are outputs of this run (options.exclude) are skipped silently.
+// Throws InputError for a missing file, an unreadable list, a bad options.ext, a directory
+// holding several pose types when options.ext is empty ("DIR: holds pose files of several
+// types (12 .ply, 11 .off): keep one type per directory or pick one with --ext ply"), a
+// directory with no pose files left (of options.ext, once hidden files and outputs are
+// skipped), or when every input given is an output of this run.
+std::vector<std::string> expand_inputs(const std::vector<std::string>& args,
+                                       const InputOptions& options = {});
+
+// True when `path` is a file that `output` names: `output` is a path or a frame pattern
+// (io/frame_pattern.h: "%04d" or "####"). Both sides are compared after
+// std::filesystem::weakly_canonical (so "out/./a.ply", "out/x/../a.ply" and a symlink to it
+// are the same file; neither needs to exist). A pattern matches a file whose name the
+// pattern formats for some frame number >= 0: "f/frame_%04d.ply" matches f/frame_0007.ply and
+// f/frame_12345.ply, not f/frame_7.ply (that name is never written). An output that parses
+// as a pattern also matches its own literal name; one that does not parse ("100%.glb") is
+// compared as a plain path. Never throws.
+bool is_output_of(const std::string& path, const std::string& output);
 
 // Reads every pose (several at a time on the pool) and checks they share vertices and faces.
 // Warnings (colours in some poses only) are appended to `warnings`.

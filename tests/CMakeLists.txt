@@ -21,7 +21,8 @@ target_link_libraries(keybake_tests PRIVATE keybake_cli keybake_figure OpenMeshC
                                             TinyGLTF::TinyGLTF GTest::gtest_main)
 target_compile_definitions(keybake_tests PRIVATE
   KEYBAKE_EXE="$<TARGET_FILE:keybake>"
-  KEYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  KEYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KEYBAKE_BINARY_DIR="${CMAKE_BINARY_DIR}")  # cli/install_test.cpp: cmake --install of it
 add_dependencies(keybake_tests keybake)
 if(TARGET keybake_render)
   target_link_libraries(keybake_tests PRIVATE keybake_render)

@@ -22,16 +22,7 @@ using test::run_keybake;
 
 // `poses` small poses of a tetrahedron in a fresh directory.
 std::string tetra_dir(const std::string& name, size_t poses = 3) {
-    std::string dir = test::scratch_dir(name);
-    for (size_t k = 0; k < poses; ++k) {
-        Mesh m;
-        float s = 1.0f + 0.1f * float(k);
-        m.positions = {0, 0, 0, s, 0, 0, 0, s, 0, 0, 0, s};
-        m.face_offsets = {0, 3, 6, 9, 12};
-        m.face_indices = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
-        test::write_test_ply(dir + "/t" + std::to_string(k) + ".ply", m);
-    }
-    return dir;
+    return test::write_tetra_poses(test::scratch_dir(name), poses);
 }
 
 size_t lines(const std::string& text) {

@@ -485,8 +485,12 @@ TEST(GltfCompress, SparseIsIgnoredAndLargeMeshesUseIntIndices) {
     on.sparse = GltfOptions::Sparse::on;
     std::vector<std::string> notes;
     Timeline tl = bake_gltf(poses, Scheme::linear, dir + "/big.glb", compressed(on), {}, &notes);
-    ASSERT_EQ(notes.size(), 1u);
-    EXPECT_NE(notes[0].find("--sparse on does not apply"), std::string::npos) << notes[0];
+    ASSERT_EQ(notes.size(), 2u);  // which readers take the file, then --sparse on
+    EXPECT_EQ(notes[0].rfind(dir + "/big.glb: written with EXT_meshopt_compression", 0), 0u)
+        << notes[0];
+    EXPECT_NE(notes[0].find("Blender's importer (3.4 through 5.1) does not"), std::string::npos)
+        << notes[0];
+    EXPECT_NE(notes[1].find("--sparse on does not apply"), std::string::npos) << notes[1];
     Decoded d(dir + "/big.glb");  // read() fails on sparse accessors
     EXPECT_EQ(d.doc["accessors"][size_t(d.primitive()["indices"])]["componentType"], 5125);
     check_frames(d, poses, Scheme::linear, tl);

@@ -152,4 +152,17 @@ std::vector<std::string> every_bake_output(const std::string& dir,
     return outputs;
 }
 
+std::string write_tetra_poses(const std::string& dir, size_t poses) {
+    std::filesystem::create_directories(dir);
+    for (size_t k = 0; k < poses; ++k) {
+        Mesh m;
+        float s = 1.0f + 0.1f * float(k);
+        m.positions = {0, 0, 0, s, 0, 0, 0, s, 0, 0, 0, s};
+        m.face_offsets = {0, 3, 6, 9, 12};
+        m.face_indices = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+        write_test_ply(dir + "/t" + std::to_string(k) + ".ply", m);
+    }
+    return dir;
+}
+
 }  // namespace kb::test

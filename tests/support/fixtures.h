@@ -42,6 +42,10 @@ RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& op
 // present and `list uchar int vertex_indices` faces. Independent of io/'s writers.
 void write_test_ply(const std::string& path, const Mesh& mesh);
 
+// `poses` small poses of a tetrahedron (t0.ply, t1.ply, ..., growing by 10 % each) written
+// into `dir`, which is created. Returns `dir`.
+std::string write_tetra_poses(const std::string& dir, size_t poses = 3);
+
 // One -o name under `dir` for every bake output type in io/output_formats.cpp, from the
 // row's example ("frames/frame_%04d.ply" -> dir/frames/frame_%04d.ply); only the rows that
 // write `files` when given. A new output type is then covered by every test that uses it.
