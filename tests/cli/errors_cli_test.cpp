@@ -14,10 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_keybake;
 
-// Three small poses of a tetrahedron.
-std::string tetra_dir(const std::string& name, size_t poses = 3) {
-    return test::write_tetra_poses(test::scratch_dir(name), poses);
-}
+using test::tetra_dir;
 
 void expect_error(const std::vector<std::string>& args, int code, const std::string& needle) {
     auto r = run_keybake(args);

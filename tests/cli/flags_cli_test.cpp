@@ -20,10 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_keybake;
 
-// `poses` small poses of a tetrahedron in a fresh directory.
-std::string tetra_dir(const std::string& name, size_t poses = 3) {
-    return test::write_tetra_poses(test::scratch_dir(name), poses);
-}
+using test::tetra_dir;
 
 size_t lines(const std::string& text) {
     return size_t(std::count(text.begin(), text.end(), '\n'));

@@ -45,6 +45,10 @@ void write_test_ply(const std::string& path, const Mesh& mesh);
 // `poses` small poses of a tetrahedron (t0.ply, t1.ply, ..., growing by 10 % each) written
 // into `dir`, which is created. Returns `dir`.
 std::string write_tetra_poses(const std::string& dir, size_t poses = 3);
+// The same in a fresh scratch_dir(name).
+inline std::string tetra_dir(const std::string& name, size_t poses = 3) {
+    return write_tetra_poses(scratch_dir(name), poses);
+}
 
 // One -o name under `dir` for every bake output type in io/output_formats.cpp, from the
 // row's example ("frames/frame_%04d.ply" -> dir/frames/frame_%04d.ply); only the rows that
