@@ -84,9 +84,9 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         Timeline tl = make_timeline(3, 0, {}, options.quick ? 25 : 100);  // 11 / 41 frames
         FrameRange range{0, tl.frame_count()};
         auto backend = make_cpu_backend(poses, pool);
-        auto sink = make_frame_mesh_writer(
-            *parse_frame_pattern((fs::path(dir) / "frame_%04d.ply").string()), MeshFormat::ply,
-            false);
+        auto sink =
+            make_frame_mesh_writer(parse_frame_pattern((fs::path(dir) / "frame_%04d.ply").string()),
+                                   "", MeshFormat::ply, false);
         auto start = clock_type::now();
         bake(BakeContext{poses, tl, Scheme::bezier2, range}, *backend, *sink);
         double t_ply = seconds_since(start);

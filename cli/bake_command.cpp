@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "cli/progress.h"
 #include "core/bake.h"
 #include "core/error.h"
+#include "core/schemes.h"
 #include "core/thread_pool.h"
 #include "io/frame_files.h"
 #include "io/frame_pattern.h"
@@ -25,15 +27,12 @@ namespace kb {
 namespace {
 
 // --dry-run: what a run would read and write, writing nothing.
+// `time`: --time (NaN when not given).
 void print_dry_run(bool json, const PoseSet& poses, const Timeline& timeline, FrameRange range,
-                   Scheme scheme, const std::vector<std::string>& outputs) {
+                   double time, Scheme scheme, const std::vector<std::string>& outputs) {
     if (json) {
-        nlohmann::json keys = nlohmann::json::array();
-        for (size_t k = 0; k < poses.keyframe_count(); ++k)
-            keys.push_back(
-                {{"index", k}, {"time", timeline.key_times[k]}, {"path", poses.names[k]}});
         nlohmann::json j = {{"dry_run", true},
-                            {"keyframes", keys},
+                            {"keyframes", dry_run_keyframes_json(poses, timeline)},
                             {"frames", range.count()},
                             {"first_frame", range.first},
                             {"last_frame", range.last - 1},
@@ -43,22 +42,18 @@ void print_dry_run(bool json, const PoseSet& poses, const Timeline& timeline, Fr
                             {"vertices", poses.vertex_count()},
                             {"faces", poses.face_count()},
                             {"outputs", outputs}};
+        if (!std::isnan(time)) j["time"] = time;
         std::printf("%s\n", j.dump().c_str());
         return;
     }
-    std::printf("keyframes (%zu, %zu vertices, %zu faces):\n", poses.keyframe_count(),
-                poses.vertex_count(), poses.face_count());
-    for (size_t k = 0; k < poses.keyframe_count(); ++k)
-        std::printf("  %3zu  t=%.6g s  %s\n", k, timeline.key_times[k], poses.names[k].c_str());
-    std::printf("frames %lld..%lld (%lld of %lld) at %.6g fps, scheme %s\n", (long long)range.first,
-                (long long)range.last - 1, (long long)range.count(),
-                (long long)timeline.frame_count(), timeline.fps, scheme_name(scheme));
-    std::printf("outputs (%zu): %s%s%s\n", outputs.size(), outputs.front().c_str(),
-                outputs.size() > 2    ? " ... "
-                : outputs.size() == 2 ? " "
-                                      : "",
-                outputs.size() > 1 ? outputs.back().c_str() : "");
-    std::printf("dry run: nothing was written\n");
+    print_dry_run_keyframes(poses, timeline);
+    if (!std::isnan(time))
+        std::printf("the pose at t=%.6g s (--time), scheme %s\n", time, scheme_name(scheme));
+    else
+        std::printf("frames %lld..%lld (%lld of %lld) at %.6g fps, scheme %s\n",
+                    (long long)range.first, (long long)range.last - 1, (long long)range.count(),
+                    (long long)timeline.frame_count(), timeline.fps, scheme_name(scheme));
+    print_dry_run_outputs(outputs);
 }
 
 int run_bake(const BakeFlags& s) {
@@ -74,9 +69,14 @@ int run_bake(const BakeFlags& s) {
     std::vector<std::string> notes;
     plan.sink.notes = &notes;
     std::unique_ptr<FrameSink> sink;
-    std::optional<OutputLock> lock;  // one run per output at a time (exit 1 naming the holder)
+    // One run per output at a time (exit 1 naming the holder). A frame pattern locks only
+    // the frames --frames selects, so the slices of a farm split run side by side.
+    std::optional<OutputLock> lock;
     if (!s.dry_run) {
-        lock.emplace(s.output);
+        FrameRange frames = plan.sink.pattern
+                                ? frame_range_for(s.timing, INT64_MAX)  // clipped later
+                                : FrameRange{0, INT64_MAX};
+        lock.emplace(s.output, frames.first, frames.last);
         sink = plan.format->make_sink(plan.sink);
     }
 
@@ -90,11 +90,16 @@ int run_bake(const BakeFlags& s) {
                          std::to_string(poses.keyframe_count()) +
                          " (keybake render draws a single pose)");
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
-    FrameRange range = frame_range_for(s.timing, timeline.frame_count());
+    const bool at_time = !std::isnan(s.time);  // --time: one frame at that time
+    if (at_time) check_key_time("--time", s.time, timeline);
+    FrameRange range =
+        at_time ? FrameRange{0, 1} : frame_range_for(s.timing, timeline.frame_count());
+    check_one_frame_per_file(*plan.format, s.output, plan.sink.pattern, range.count(),
+                             "or --frames F, or --time T, for one frame");
     if (plan.sink.pattern) check_frame_field_fits(*plan.sink.pattern, range.last - 1, s.output);
     double read_seconds = seconds_since(start);
     if (s.dry_run) {
-        print_dry_run(s.json, poses, timeline, range, scheme,
+        print_dry_run(s.json, poses, timeline, range, s.time, scheme,
                       output_names(*plan.format, s.output, plan.sink.pattern, range));
         return 0;
     }
@@ -127,6 +132,10 @@ int run_bake(const BakeFlags& s) {
     BakeTimings timings;
     try {
         BakeContext context{poses, timeline, scheme, range};
+        if (at_time)
+            context.frame_at = [&](int64_t) -> FrameWeights {
+                return {s.time, scheme_weights(scheme, timeline.key_times, s.time)};
+            };
         if (s.skip_existing) context.skip = [&](int64_t f) { return existing.count(f) > 0; };
         timings = bake(context, *backend, *sink, hooks);
     } catch (const Cancelled& c) {
@@ -147,7 +156,13 @@ int run_bake(const BakeFlags& s) {
     for (const auto& w : warnings) print_warning(s.quiet, w);
     double total = seconds_since(start);
 
-    if (!s.quiet)
+    if (!s.quiet && at_time)
+        std::fprintf(stderr,
+                     "Baked the pose at t=%.6g s of %zu vertices from %zu keyframes with %s on %s "
+                     "in %.2f s -> %s\n",
+                     s.time, poses.vertex_count(), poses.keyframe_count(), scheme_name(scheme),
+                     backend->name().c_str(), total, s.output.c_str());
+    else if (!s.quiet)
         std::fprintf(stderr,
                      "Baked frames %lld..%lld (%lld of %lld) of %zu vertices from %zu keyframes "
                      "with %s on %s (%d threads) in %.2f s -> %s%s\n",
@@ -180,6 +195,7 @@ int run_bake(const BakeFlags& s) {
                               {"blend", timings.blend},
                               {"write", timings.write},
                               {"total", total}}}};
+        if (at_time) j["time"] = s.time;
         std::printf("%s\n", j.dump().c_str());
     }
     return 0;
@@ -218,6 +234,9 @@ Command add_bake_command(CLI::App& app) {
                   "Print the keyframes with their times, the frames and the output names; write "
                   "nothing (with --json: as JSON)");
     add_timing_options(*cmd, s->timing);
+    cmd->add_option("--time", s->time,
+                    "Bake the pose at this time in seconds to one mesh file (-o still.ply)")
+        ->group("Timing");
     cmd->add_flag("--ascii", s->ascii, "ASCII PLY instead of binary little-endian")
         ->group("Mesh output");
     cmd->add_option("--gltf-curve", s->gltf_curve,

@@ -24,6 +24,30 @@ void add_timing_options(CLI::App& cmd, TimingSettings& s) {
         ->group("Timing");
 }
 
+void print_dry_run_keyframes(const PoseSet& poses, const Timeline& timeline) {
+    std::printf("keyframes (%zu, %zu vertices, %zu faces):\n", poses.keyframe_count(),
+                poses.vertex_count(), poses.face_count());
+    for (size_t k = 0; k < poses.keyframe_count(); ++k)
+        std::printf("  %3zu  t=%.6g s  %s\n", k, timeline.key_times[k], poses.names[k].c_str());
+}
+
+void print_dry_run_outputs(const std::vector<std::string>& outputs) {
+    std::printf("outputs (%zu): %s%s%s\n", outputs.size(),
+                outputs.empty() ? "" : outputs.front().c_str(),
+                outputs.size() > 2    ? " ... "
+                : outputs.size() == 2 ? " "
+                                      : "",
+                outputs.size() > 1 ? outputs.back().c_str() : "");
+    std::printf("dry run: nothing was written\n");
+}
+
+nlohmann::json dry_run_keyframes_json(const PoseSet& poses, const Timeline& timeline) {
+    nlohmann::json keys = nlohmann::json::array();
+    for (size_t k = 0; k < poses.keyframe_count(); ++k)
+        keys.push_back({{"index", k}, {"time", timeline.key_times[k]}, {"path", poses.names[k]}});
+    return keys;
+}
+
 void add_scheme_option(CLI::App& cmd, std::string& scheme) {
     std::string names;
     for (const auto& n : scheme_names()) names += (names.empty() ? "" : ", ") + n;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,13 @@ GivenFlags given_flags(const CLI::App& cmd);
 // The one message for an interrupted run ("Interrupted (SIGINT): 3 complete output file(s)
 // kept, no partial file"); returns its exit code, 128 + signal.
 int report_interrupted(int signal, size_t files_kept);
+
+// --dry-run of bake and render: the keyframes in order with their times (text: one line
+// each; JSON: [{"index", "time", "path"}]) and the outputs (text: "outputs (N): first ...
+// last", then "dry run: nothing was written").
+void print_dry_run_keyframes(const PoseSet& poses, const Timeline& timeline);
+void print_dry_run_outputs(const std::vector<std::string>& outputs);
+nlohmann::json dry_run_keyframes_json(const PoseSet& poses, const Timeline& timeline);
 
 // --fps --duration --times --times-file --frames, and --scheme, on a subcommand.
 void add_timing_options(CLI::App& cmd, TimingSettings& s);

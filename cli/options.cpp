@@ -161,6 +161,19 @@ BakePlan plan_bake(const BakeFlags& f) {
         throw InputError(
             "--skip-existing keeps the frames already there, -y/--overwrite replaces "
             "them: give one of them");
+    if (f.given.count("--time")) {
+        check_number("--time", f.time, -INFINITY, INFINITY);
+        if (!f.timing.frames.empty())
+            throw InputError(
+                "--time and --frames: give one of them (--time bakes one pose, "
+                "--frames a part of the sequence)");
+        if (plan.format->files != OutputFiles::either || plan.sink.pattern)
+            throw InputError("--time bakes the pose at one time to one mesh file (-o still" +
+                             std::string(plan.format->files == OutputFiles::either
+                                             ? plan.format->extension
+                                             : ".ply") +
+                             "), not to " + f.output);
+    }
     for (auto [given, flag] : {std::pair{f.skip_existing, "--skip-existing"}, {f.clean, "--clean"}})
         if (given && !plan.sink.pattern)
             throw InputError(std::string(flag) +
@@ -175,6 +188,23 @@ BakePlan plan_bake(const BakeFlags& f) {
     g.compress = f.compress;
     g.z_up = f.up == "z";
     return plan;
+}
+
+void check_key_time(const char* flag, double t, const Timeline& timeline) {
+    if (t >= timeline.key_times.front() - 1e-9 && t <= timeline.key_times.back() + 1e-9) return;
+    char text[160];
+    std::snprintf(text, sizeof text, "%s %.9g: outside the keyframe times %.9g to %.9g s", flag, t,
+                  timeline.key_times.front(), timeline.key_times.back());
+    throw InputError(text);
+}
+
+void check_one_frame_per_file(const OutputFormat& format, const std::string& path,
+                              const std::optional<FramePattern>& pattern, int64_t frames,
+                              const std::string& hint) {
+    if (format.files != OutputFiles::either || pattern || frames == 1) return;
+    throw InputError(path + ": " + std::to_string(frames) +
+                     " frames need a frame number field, e.g. frame_%04d" + format.extension +
+                     " (" + hint + ")");
 }
 
 }  // namespace kb

@@ -5,6 +5,7 @@
 // ("did you mean …?" for a near miss). Nothing here parses argv or prints: the CLI11
 // registration lives in cli/*_command.cpp, and tests/cli/options_test.cpp calls these
 // functions directly.
+#include <cmath>
 #include <initializer_list>
 #include <set>
 #include <string>
@@ -77,6 +78,7 @@ struct BakeFlags {
     std::string ext;  // --ext: the pose type read from directories
     std::string output;
     TimingSettings timing;
+    double time = NAN;  // --time: one frame at this time, to one mesh file
     std::string scheme = "bezier2";
     std::string device = "auto";
     std::string gltf_curve = "sampled";
@@ -103,5 +105,14 @@ struct BakePlan {
     SinkOptions sink;                      // for make_output_sink (notes not set)
 };
 BakePlan plan_bake(const BakeFlags& flags);
+
+// --time `t` (flag names it) within the keyframe times, else InputError (render and bake).
+void check_key_time(const char* flag, double t, const Timeline& timeline);
+
+// One file without a frame field (still.ply, still.png) takes one frame: InputError "PATH: N
+// frames need a frame number field, e.g. frame_%04d.ply (HINT)" when `frames` is not 1.
+void check_one_frame_per_file(const OutputFormat& format, const std::string& path,
+                              const std::optional<FramePattern>& pattern, int64_t frames,
+                              const std::string& hint);
 
 }  // namespace kb

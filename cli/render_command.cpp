@@ -8,7 +8,9 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/command.h"
 #include "cli/progress.h"
@@ -16,8 +18,10 @@
 #include "core/bake.h"
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "io/frame_files.h"
 #include "io/frame_pattern.h"
 #include "io/inputs.h"
+#include "io/output_formats.h"
 #include "io/output_lock.h"
 #include "render/plugin_loader.h"
 #include "render/render_job.h"
@@ -26,6 +30,38 @@ namespace kb {
 
 namespace {
 
+// --dry-run: the keyframes, the frames and the files a run would write; nothing is written
+// and no renderer is loaded.
+void print_render_dry_run(const RenderFlags& s, const RenderJob& job, const PoseSet& poses,
+                          const Timeline& timeline, int64_t total_frames,
+                          const std::vector<std::string>& outputs) {
+    const char* what = s.turntable > 0 ? "turntable" : job.still ? "still" : "sequence";
+    if (s.json) {
+        nlohmann::json j = {{"dry_run", true},
+                            {"keyframes", dry_run_keyframes_json(poses, timeline)},
+                            {"render", what},
+                            {"frames", job.format.empty() ? 0 : job.range.count()},
+                            {"first_frame", job.range.first},
+                            {"last_frame", job.range.last - 1},
+                            {"total_frames", total_frames},
+                            {"fps", timeline.fps},
+                            {"scheme", scheme_name(job.scheme)},
+                            {"width", s.width},
+                            {"height", s.height},
+                            {"vertices", poses.vertex_count()},
+                            {"faces", poses.face_count()},
+                            {"outputs", outputs}};
+        std::printf("%s\n", j.dump().c_str());
+        return;
+    }
+    print_dry_run_keyframes(poses, timeline);
+    std::printf("%s: frames %lld..%lld (%lld of %lld) at %dx%d, scheme %s\n", what,
+                (long long)job.range.first, (long long)job.range.last - 1,
+                (long long)job.range.count(), (long long)total_frames, s.width, s.height,
+                scheme_name(job.scheme));
+    print_dry_run_outputs(outputs);
+}
+
 int run_render(const RenderFlags& s) {
     auto start = std::chrono::steady_clock::now();
     install_stop_handlers();
@@ -33,9 +69,18 @@ int run_render(const RenderFlags& s) {
     // Everything that can be checked before reading the poses is checked first.
     RenderJob job = plan_render(s);
     DeviceChoice device = choose_device(s.device);
-    OutputLock lock(s.output.empty() ? s.contact_sheet : s.output);  // one run per output
-    auto render = reinterpret_cast<RenderEntry>(
-        render_plugin_symbol(kRenderEntryName));  // a missing renderer fails fast (exit 3)
+    // One run per output at a time; a frame pattern locks only the frames of --frames (farm
+    // slices run side by side), a contact sheet is one file for the whole run.
+    std::optional<OutputLock> lock;
+    RenderEntry render = nullptr;
+    if (!s.dry_run) {
+        FrameRange frames = job.pattern && s.contact_sheet.empty()
+                                ? frame_range_for(s.timing, INT64_MAX)
+                                : FrameRange{0, INT64_MAX};
+        lock.emplace(s.output.empty() ? s.contact_sheet : s.output, frames.first, frames.last);
+        render = reinterpret_cast<RenderEntry>(
+            render_plugin_symbol(kRenderEntryName));  // a missing renderer fails fast (exit 3)
+    }
 
     ThreadPool pool(s.threads);
     std::vector<std::string> paths = input_paths(s.inputs, s.ext, {s.output, s.contact_sheet});
@@ -46,6 +91,23 @@ int run_render(const RenderFlags& s) {
     fit_render_to_poses(job, s, poses, timeline);
     if (job.pattern) check_frame_field_fits(*job.pattern, job.range.last - 1, s.output);
     double read_seconds = seconds_since(start);
+    const int64_t total_frames = s.turntable > 0 ? s.turntable : job.still ? 1 : count;
+    std::vector<std::string> outputs;
+    if (!job.format.empty())
+        outputs = output_names(*find_output_format(job.output_path, OutputCommand::render),
+                               job.output_path, job.pattern, job.range);
+    if (!s.contact_sheet.empty()) outputs.push_back(s.contact_sheet);
+    if (s.dry_run) {
+        print_render_dry_run(s, job, poses, timeline, total_frames, outputs);
+        return 0;
+    }
+    // --skip-existing: frame images already there (complete: writes are atomic) are kept.
+    std::map<int64_t, std::string> existing;
+    if (s.skip_existing) existing = existing_frame_files(*job.pattern);
+    int64_t kept = 0;
+    for (const auto& [frame, name] : existing)
+        kept += frame >= job.range.first && frame < job.range.last;
+    if (kept) job.skip = [&](int64_t f) { return existing.count(f) > 0; };
 
     std::unique_ptr<Backend> backend = make_backend(device, poses, pool);
     job.poses = &poses;
@@ -61,22 +123,22 @@ int run_render(const RenderFlags& s) {
     warnings.insert(warnings.end(), report.warnings.begin(), report.warnings.end());
     for (const auto& w : warnings) print_warning(s.quiet, w);
     double total = seconds_since(start);
-    const int64_t frames = job.format.empty() ? 0 : job.range.count();
+    const int64_t frames = job.format.empty() ? 0 : job.range.count() - kept;
 
     if (!s.quiet)
         std::fprintf(stderr,
                      "Rendered %lld frame(s) of %zu vertices at %dx%d (%d samples) with %s in "
-                     "%.2f s (render %.2f s, encode %.2f s on workers) -> %s\n",
+                     "%.2f s (render %.2f s, encode %.2f s on workers) -> %s%s\n",
                      (long long)frames, poses.vertex_count(), s.width, s.height, report.samples,
                      report.gl_renderer.c_str(), total, report.render_seconds,
                      report.encode_seconds,
-                     s.output.empty() ? s.contact_sheet.c_str() : s.output.c_str());
+                     s.output.empty() ? s.contact_sheet.c_str() : s.output.c_str(),
+                     kept ? (" (" + std::to_string(kept) + " already there, kept)").c_str() : "");
     if (s.json) {
         nlohmann::json j = {{"frames", frames},
                             {"first_frame", job.range.first},
-                            {"total_frames", s.turntable > 0 ? s.turntable
-                                             : job.still     ? 1
-                                                             : count},
+                            {"total_frames", total_frames},
+                            {"kept_existing", kept},
                             {"turntable", s.turntable},
                             {"width", s.width},
                             {"height", s.height},
@@ -128,6 +190,12 @@ Command add_render_command(CLI::App& app) {
     cmd->add_option("--threads", s->threads, "CPU threads for blending (default: every core)");
     cmd->add_flag("--json", s->json, "Print a one-object JSON summary to stdout");
     cmd->add_flag("-q,--quiet", s->quiet, "No messages except errors");
+    cmd->add_flag("--skip-existing", s->skip_existing,
+                  "One image per frame: keep the frame images already there (complete: writes "
+                  "are atomic) and render only the missing ones");
+    cmd->add_flag("--dry-run", s->dry_run,
+                  "Print the keyframes with their times, the frames and the output names; write "
+                  "nothing (with --json: as JSON)");
     add_timing_options(*cmd, s->timing);
 
     const char* image = "Image";

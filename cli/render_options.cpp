@@ -65,6 +65,11 @@ RenderJob plan_render(const RenderFlags& s) {
                          output_examples(OutputCommand::render) +
                          ") and/or --contact-sheet sheet.png");
     choose_output(s.output, job);
+    if (s.skip_existing && !job.pattern)
+        throw InputError(
+            "--skip-existing is for one image per frame (-o frames/frame_%04d.png), "
+            "not " +
+            (s.output.empty() ? "a contact sheet alone" : s.output));
     if (!s.contact_sheet.empty() && lower_extension(s.contact_sheet) != ".png")
         throw InputError("--contact-sheet " + s.contact_sheet + ": the sheet is a .png");
     job.contact_sheet = s.contact_sheet;
@@ -132,18 +137,12 @@ void fit_render_to_poses(RenderJob& job, const RenderFlags& s, const PoseSet& po
     if (fixed_pose && size_t(s.pose) >= poses.keyframe_count())
         throw InputError("--pose " + std::to_string(s.pose) + ": keyframes are numbered 0 to " +
                          std::to_string(poses.keyframe_count() - 1));
-    if (fixed_time && !(s.time >= timeline.key_times.front() - 1e-9 &&
-                        s.time <= timeline.key_times.back() + 1e-9))
-        throw InputError("--time " + std::to_string(s.time) + ": outside the keyframe times " +
-                         std::to_string(timeline.key_times.front()) + " to " +
-                         std::to_string(timeline.key_times.back()) + " s");
+    if (fixed_time) check_key_time("--time", s.time, timeline);
     job.range = job.still         ? FrameRange{0, 1}
                 : s.turntable > 0 ? frame_range_for(s.timing, s.turntable)
                                   : frame_range_for(s.timing, count);
-    const OutputFormat* format = find_output_format(job.output_path, OutputCommand::render);
-    if (format && format->files == OutputFiles::either && !job.pattern && job.range.count() != 1)
-        throw InputError(s.output + ": " + std::to_string(job.range.count()) +
-                         " frames need a frame number field, e.g. frame_%04d.png (or anim.gif)");
+    if (const OutputFormat* format = find_output_format(job.output_path, OutputCommand::render))
+        check_one_frame_per_file(*format, s.output, job.pattern, job.range.count(), "or anim.gif");
     for (size_t k = 0; k < poses.keyframe_count(); ++k) {
         char t[32];
         std::snprintf(t, sizeof t, " t=%.2f", timeline.key_times[k]);

@@ -21,6 +21,8 @@ struct RenderFlags {
     std::string device = "auto";
     int threads = 0;
     bool json = false, quiet = false;
+    bool dry_run = false;        // print what would be read and written, write nothing
+    bool skip_existing = false;  // keep frame images already there, render only the others
 
     int width = 1280, height = 720, samples = 4;
     std::string background = "#33373d";

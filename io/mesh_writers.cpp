@@ -4,11 +4,15 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
 #include <deque>
 #include <filesystem>
 #include <future>
+#include <mutex>
+#include <thread>
 
+#include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/paths.h"
 
@@ -182,33 +186,101 @@ private:
     std::string text_;
 };
 
+// Commits (fsync + rename) written frames on a fixed set of threads started once per run, so
+// a run of any length starts kThreads threads, not one per frame. commit() returns when the
+// job is queued; its future holds the commit's OutputError, if any.
+class Committer {
+public:
+    static constexpr size_t kThreads = 4;
+
+    Committer() {
+        for (size_t i = 0; i < kThreads; ++i) threads_.emplace_back([this] { work(); });
+    }
+    ~Committer() {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stop_ = true;
+        }
+        ready_.notify_all();
+        for (std::thread& t : threads_) t.join();  // queued jobs are finished first
+    }
+    Committer(const Committer&) = delete;
+    Committer& operator=(const Committer&) = delete;
+
+    std::shared_future<void> commit(AtomicFile* file) {
+        std::promise<void> done;
+        std::shared_future<void> future = done.get_future().share();
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            jobs_.push_back({file, std::move(done)});
+        }
+        ready_.notify_one();
+        return future;
+    }
+
+private:
+    struct Job {
+        AtomicFile* file = nullptr;
+        std::promise<void> done;
+    };
+
+    void work() {
+        for (;;) {
+            Job job;
+            {
+                std::unique_lock<std::mutex> lock(mutex_);
+                ready_.wait(lock, [&] { return stop_ || !jobs_.empty(); });
+                if (jobs_.empty()) return;
+                job = std::move(jobs_.front());
+                jobs_.pop_front();
+            }
+            try {
+                job.file->commit();
+                job.done.set_value();
+            } catch (...) {
+                job.done.set_exception(std::current_exception());
+            }
+        }
+    }
+
+    std::mutex mutex_;
+    std::condition_variable ready_;
+    std::deque<Job> jobs_;
+    bool stop_ = false;
+    std::vector<std::thread> threads_;
+};
+
 class FrameMeshWriter final : public FrameSink {
 public:
-    FrameMeshWriter(FramePattern pattern, MeshFormat format, bool ascii)
-        : pattern_(std::move(pattern)), format_(format), ascii_(ascii) {}
+    FrameMeshWriter(std::optional<FramePattern> pattern, std::string path, MeshFormat format,
+                    bool ascii)
+        : pattern_(std::move(pattern)), path_(std::move(path)), format_(format), ascii_(ascii) {}
 
     void begin(const BakeContext& context) override {
         encoder_ = std::make_unique<MeshEncoder>(context.poses, format_, ascii_);
+        committer_ = std::make_unique<Committer>();
     }
 
     ~FrameMeshWriter() override {
         for (Commit& c : committing_)
             if (c.done.valid()) c.done.wait();  // never unlink under a running fsync
+        committer_.reset();
     }
 
-    // The fsync + rename of a written frame runs on its own thread while the next frames are
+    // The fsync + rename of a written frame runs on a commit thread while the next frames are
     // written: up to kInFlight frames wait on the disk at once, so its sync latency neither
     // stalls the writes nor serialises the syncs. The bytes are in the page cache already;
     // each frame in flight holds only a file descriptor.
     void write_frame(const Frame& frame) override {
-        auto file = std::make_unique<AtomicFile>(pattern_.format(frame.index));
+        if (!pattern_ && frames_++ > 0)
+            throw InputError(path_ + ": one file takes one frame (use a frame field, frame_%04d)");
+        auto file = std::make_unique<AtomicFile>(pattern_ ? pattern_->format(frame.index) : path_);
         encoder_->write(*file, frame.positions, frame.colors);
         file->flush();
         file->start_writeback();
         if (committing_.size() >= kInFlight) wait_for_oldest();
         AtomicFile* f = file.get();
-        committing_.push_back(
-            {std::move(file), std::async(std::launch::async, [f] { f->commit(); }).share()});
+        committing_.push_back({std::move(file), committer_->commit(f)});
     }
 
     // Frames are committed, and listed as outputs, in frame order.
@@ -231,7 +303,7 @@ public:
     }
 
 private:
-    static constexpr size_t kInFlight = 4;
+    static constexpr size_t kInFlight = Committer::kThreads;
 
     struct Commit {
         std::unique_ptr<AtomicFile> file;
@@ -258,11 +330,14 @@ private:
         outputs_.push_back(c.file->path());
     }
 
-    FramePattern pattern_;
+    std::optional<FramePattern> pattern_;  // none: the run's one frame goes to path_
+    std::string path_;
+    int64_t frames_ = 0;
     MeshFormat format_;
     bool ascii_;
     std::unique_ptr<MeshEncoder> encoder_;
     std::deque<Commit> committing_;  // written, being committed, oldest first
+    std::unique_ptr<Committer> committer_;
     std::vector<std::string> outputs_;
 };
 
@@ -311,9 +386,10 @@ private:
 
 }  // namespace
 
-std::unique_ptr<FrameSink> make_frame_mesh_writer(const FramePattern& pattern, MeshFormat format,
+std::unique_ptr<FrameSink> make_frame_mesh_writer(const std::optional<FramePattern>& pattern,
+                                                  const std::string& path, MeshFormat format,
                                                   bool ascii) {
-    return std::make_unique<FrameMeshWriter>(pattern, format, ascii);
+    return std::make_unique<FrameMeshWriter>(pattern, path, format, ascii);
 }
 
 std::unique_ptr<FrameSink> make_pc2_writer(const std::string& path) {

@@ -1,6 +1,7 @@
 #pragma once
 // File sinks: one mesh per frame (PLY, OFF, OBJ) and the PC2 point cache.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/frame_sink.h"
@@ -13,10 +14,12 @@ enum class MeshFormat { ply, off, obj };
 // The format for a file name by its extension (.ply .off .obj, any case), or nullopt.
 std::optional<MeshFormat> mesh_format_for(const std::string& path);
 
-// Writes frame f to pattern.format(f): same polygons as the input, colours as uchar RGBA
-// when the poses have them. PLY is binary little-endian unless `ascii`; OFF and OBJ are
-// text formats.
-std::unique_ptr<FrameSink> make_frame_mesh_writer(const FramePattern& pattern, MeshFormat format,
+// Writes frame f to pattern->format(f), or, without a pattern, the run's one frame to `path`
+// (a second frame is an InputError: plan_bake refuses such runs first). Same polygons as the
+// input, colours as uchar RGBA when the poses have them. PLY is binary little-endian unless
+// `ascii`; OFF and OBJ are text formats.
+std::unique_ptr<FrameSink> make_frame_mesh_writer(const std::optional<FramePattern>& pattern,
+                                                  const std::string& path, MeshFormat format,
                                                   bool ascii);
 
 // PC2 point cache at `path` (header "POINTCACHE2\0", version 1, vertex count, start frame,

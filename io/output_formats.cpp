@@ -21,9 +21,9 @@ std::unique_ptr<FrameSink> make_gltf(const SinkOptions& o) {
     return make_gltf_writer(o.path, gltf, o.notes);
 }
 
+// One file per frame (a pattern), or one frame to one file (o.path, no field).
 std::unique_ptr<FrameSink> make_mesh_frames(const SinkOptions& o, MeshFormat format) {
-    if (!o.pattern) throw InputError(o.path + ": no frame number field");  // output_pattern checks
-    return make_frame_mesh_writer(*o.pattern, format, o.ascii);
+    return make_frame_mesh_writer(o.pattern, o.path, format, o.ascii);
 }
 
 std::unique_ptr<FrameSink> make_ply(const SinkOptions& o) {
@@ -52,12 +52,12 @@ const OutputFormat kFormats[] = {
      "glTF 2.0 JSON plus a .bin buffer beside it (same content as .glb)", C::bake, F::one, true,
      false, false, make_gltf, gltf_buffer_path},
     {"ply", ".ply", "frames/frame_%04d.ply",
-     "one PLY mesh per frame (binary little-endian, or --ascii)", C::bake, F::per_frame, true,
-     false, false, make_ply},
+     "one PLY mesh per frame (binary little-endian, or --ascii); still.ply for one frame", C::bake,
+     F::either, true, false, false, make_ply},
     {"off", ".off", "frames/frame_%04d.off", "one OFF mesh per frame (COFF with colours)", C::bake,
-     F::per_frame, true, false, false, make_off},
-    {"obj", ".obj", "frames/frame_%04d.obj", "one Wavefront OBJ mesh per frame", C::bake,
-     F::per_frame, true, false, false, make_obj},
+     F::either, true, false, false, make_off},
+    {"obj", ".obj", "frames/frame_%04d.obj", "one Wavefront OBJ mesh per frame", C::bake, F::either,
+     true, false, false, make_obj},
     {"pc2", ".pc2", "anim.pc2",
      "PC2 point cache (Blender's Mesh Cache modifier) plus the rest mesh as .ply", C::bake, F::one,
      false, false, false, make_pc2, pc2_rest_mesh_path},
@@ -83,10 +83,12 @@ const OutputFormat* find_output_format(const std::string& path, OutputCommand co
 
 std::string output_examples(OutputCommand command, const char* separator, const char* last) {
     std::vector<std::string> names;
+    bool still = false;  // one "still.<ext>" example, after the first type that takes one
     for (const OutputFormat& f : kFormats)
         if (f.command == command) {
             names.push_back(f.example);
-            if (f.command == C::render && f.files == F::either) names.push_back("still.png");
+            if (f.files == F::either && !still) names.push_back(std::string("still") + f.extension);
+            still = still || f.files == F::either;
         }
     std::string text;
     for (size_t i = 0; i < names.size(); ++i)
@@ -106,12 +108,7 @@ std::string unknown_output_message(const std::string& path, OutputCommand comman
 
 std::optional<FramePattern> output_pattern(const OutputFormat& format, const std::string& path) {
     if (format.files == F::one) return std::nullopt;
-    std::optional<FramePattern> pattern = parse_frame_pattern(path);
-    if (!pattern && format.files == F::per_frame)
-        throw InputError(path + ": one " + (format.command == C::bake ? "mesh" : "image") +
-                         " per frame needs a frame number field, e.g. frame_%04d" +
-                         format.extension);
-    return pattern;
+    return parse_frame_pattern(path);
 }
 
 std::vector<std::string> output_names(const OutputFormat& format, const std::string& path,

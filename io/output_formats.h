@@ -18,9 +18,9 @@ namespace kb {
 
 enum class OutputCommand { bake, render };
 
-// How an output spreads over files: one file for the whole run, one file per frame (the
-// name has a frame field, %04d), or either (a frame field for several frames, none for one).
-enum class OutputFiles { one, per_frame, either };
+// How an output spreads over files: one file for the whole run, or either (one file per
+// frame when the name has a frame field, frame_%04d; one frame to one file when it has none).
+enum class OutputFiles { one, either };
 
 // What a bake writer may take from the command line.
 struct SinkOptions {
@@ -62,9 +62,8 @@ std::string output_examples(OutputCommand command, const char* separator = ", ",
 // does write, and the closest extension when one is close ("did you mean").
 std::string unknown_output_message(const std::string& path, OutputCommand command);
 
-// The frame field of `path` for `format`: none for whole-animation files; required for one
-// file per frame (InputError "…: one mesh per frame needs a frame number field, e.g.
-// frame_%04d.ply"); optional where either fits. Throws InputError for a malformed field.
+// The frame field of `path` for `format`: none for whole-animation files; optional where
+// either fits (none: the run must select one frame). Throws InputError for a malformed field.
 std::optional<FramePattern> output_pattern(const OutputFormat& format, const std::string& path);
 
 // Every file a run to `path` of `format` writes for frames [range): the frame files in order

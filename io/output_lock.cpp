@@ -40,7 +40,7 @@ std::string hex_hash(const std::string& text) {
 
 }  // namespace
 
-OutputLock::OutputLock(const std::string& output) {
+OutputLock::OutputLock(const std::string& output, int64_t first, int64_t last) {
     const std::string key = absolute_output(output);
     fs::path dir = fs::temp_directory_path() / "keybake-locks";
     std::error_code ec;
@@ -54,18 +54,25 @@ OutputLock::OutputLock(const std::string& output) {
     struct flock lock = {};
     lock.l_type = F_WRLCK;
     lock.l_whence = SEEK_SET;
+    lock.l_start = off_t(first);
+    lock.l_len = last == INT64_MAX ? 0 : off_t(last - first);  // 0: to the end of all offsets
     if (::fcntl(fd_, F_SETLK, &lock) == 0) return;
     int err = errno;
     struct flock holder = lock;
-    std::string who = "another process";
-    if (::fcntl(fd_, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK)
+    std::string who = "another process", what = "this output";
+    if (::fcntl(fd_, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK) {
         who = "another keybake (pid " + std::to_string(holder.l_pid) + ")";
+        if (holder.l_start > 0 || holder.l_len > 0)  // a slice: say which frames it holds
+            what = "frames " + std::to_string(holder.l_start) + ":" +
+                   (holder.l_len > 0 ? std::to_string(holder.l_start + holder.l_len) : "") +
+                   " of this output";
+    }
     ::close(fd_);
     fd_ = -1;
     if (err != EACCES && err != EAGAIN)
         throw OutputError(output + ": cannot lock " + path_ + ": " + std::strerror(err));
-    throw OutputError(output + ": " + who +
-                      " is writing this output now; wait for it to finish, or write elsewhere");
+    throw OutputError(output + ": " + who + " is writing " + what +
+                      " now; wait for it to finish, or write elsewhere");
 }
 
 OutputLock::~OutputLock() {

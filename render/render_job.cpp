@@ -61,6 +61,7 @@ RenderReport run_render_job(const RenderJob& job) {
     // (keyframe `pose`, the frame at `time`, or keyframe 0) or, with animate, the animation
     // looping while the camera orbits.
     BakeContext context{poses, timeline, job.scheme, job.range};
+    context.skip = job.skip;
     if (job.turntable > 0 || job.still)
         context.frame_at = [&, fixed_pose, fixed_time, count](int64_t f) -> FrameWeights {
             if (fixed_pose)

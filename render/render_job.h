@@ -61,6 +61,8 @@ struct RenderJob {
 
     const std::atomic<int>* cancel = nullptr;  // non-zero: stop between frames
     std::function<void(int64_t done, int64_t total)> progress;
+    // Set: frames for which it is true are neither rendered nor written (--skip-existing).
+    std::function<bool(int64_t)> skip;
 };
 
 struct RenderReport {

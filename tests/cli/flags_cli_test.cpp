@@ -172,20 +172,93 @@ TEST(FlagsCli, StaleFramesAreReportedCleanedAndExistingOnesKept) {
     EXPECT_NE(r.err.find("--skip-existing is for one file per frame"), std::string::npos);
 }
 
+TEST(FlagsCli, OneFrameGoesToOneMeshFile) {
+    std::string d = tetra_dir("flags_still");
+    ASSERT_EQ(run_keybake({"bake", d, "-o", d + "/seq/f_%02d.ply", "--fps", "10", "-q"}).code, 0);
+    for (const char* ext : {".ply", ".obj", ".off"}) {
+        const std::string still = d + "/still" + ext;
+        ASSERT_EQ(run_keybake({"bake", d, "-o", d + "/seq/f_%02d" + ext, "--fps", "10", "-q"}).code,
+                  0);
+        // --frames F: the same bytes as frame F of the sequence; --time T: the pose at T.
+        ASSERT_EQ(
+            run_keybake({"bake", d, "-o", still, "--fps", "10", "--frames", "2:3", "-q"}).code, 0);
+        EXPECT_EQ(test::read_file(still), test::read_file(d + "/seq/f_02" + ext)) << ext;
+        fs::remove(still);
+        ASSERT_EQ(run_keybake({"bake", d, "-o", still, "--fps", "10", "--time", "0.3", "-q"}).code,
+                  0);
+        EXPECT_EQ(test::read_file(still), test::read_file(d + "/seq/f_03" + ext)) << ext;
+        fs::remove(still);
+    }
+    // Several frames to one file: exit 2, one line, nothing written.
+    auto r = run_keybake({"bake", d, "-o", d + "/still.ply", "--fps", "10"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err, "Error: " + d +
+                         "/still.ply: 5 frames need a frame number field, e.g. frame_%04d.ply (or "
+                         "--frames F, or --time T, for one frame)\n");
+    r = run_keybake({"bake", d, "-o", d + "/still.ply", "--time", "0.5"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err, "Error: --time 0.5: outside the keyframe times 0 to 0.4 s\n");
+    EXPECT_FALSE(fs::exists(d + "/still.ply"));
+    r = run_keybake({"bake", d, "-o", d + "/a.glb", "--time", "0.1"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_FALSE(fs::exists(d + "/a.glb"));
+    // The dry run says so.
+    r = run_keybake({"bake", d, "-o", d + "/still.ply", "--time", "0.1", "--dry-run", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["time"], 0.1);
+    EXPECT_EQ(j["outputs"], nlohmann::json::array({d + "/still.ply"}));
+}
+
+// Starts `keybake args...` and returns its pid (the caller waits for it).
+pid_t start_keybake(std::vector<std::string> args) {
+    args.insert(args.begin(), KEYBAKE_EXE);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = fork();
+    if (pid == 0) {
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    return pid;
+}
+
+TEST(FlagsCli, SlicesOfOnePatternRunSideBySideOverlappingOnesDoNot) {
+    std::string d = tetra_dir("flags_slices");
+    const std::string pattern = d + "/out/f_%06d.ply";
+    // 0.4 s at 50000 fps: 20001 frames; the first slice runs long enough to be caught.
+    pid_t first =
+        start_keybake({"bake", d, "-o", pattern, "--fps", "50000", "--frames", "0:15000", "-q"});
+    ASSERT_GT(first, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    auto overlap = run_keybake({"bake", d, "-o", pattern, "--fps", "50000", "--frames", "14000:"});
+    auto disjoint =
+        run_keybake({"bake", d, "-o", pattern, "--fps", "50000", "--frames", "15000:", "-q"});
+    int status = 0;
+    bool first_still_running = waitpid(first, &status, WNOHANG) == 0;
+    if (first_still_running) waitpid(first, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    EXPECT_EQ(disjoint.code, 0) << disjoint.err;  // a disjoint slice never waits or fails
+    if (!first_still_running) GTEST_SKIP() << "the first slice ended before the others started";
+    EXPECT_EQ(overlap.code, 1);
+    EXPECT_EQ(overlap.err, "Error: " + pattern + ": another keybake (pid " + std::to_string(first) +
+                               ") is writing frames 0:15000 of this output now; wait for it to "
+                               "finish, or write elsewhere\n");
+    // The two slices wrote what one run writes.
+    EXPECT_EQ(test::read_file(d + "/out/f_014999.ply").size(),
+              test::read_file(d + "/out/f_015000.ply").size());
+    size_t files = 0;
+    for (auto& e : fs::directory_iterator(d + "/out")) files += e.is_regular_file();
+    EXPECT_EQ(files, 20001u);
+}
+
 TEST(FlagsCli, SecondRunOnTheSameOutputFailsAtOnceNamingTheFirst) {
     std::string d = tetra_dir("flags_lock");
     const std::string pattern = d + "/out/f_%06d.ply";
     // The first run: many small frames, long enough to be caught mid-run.
-    std::vector<std::string> args = {KEYBAKE_EXE, "bake", d, "-o", pattern, "--fps", "50000", "-q"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t first = fork();
-    ASSERT_GE(first, 0);
-    if (first == 0) {
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
+    pid_t first = start_keybake({"bake", d, "-o", pattern, "--fps", "50000", "-q"});
+    ASSERT_GT(first, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     auto r = run_keybake({"bake", d, "-o", pattern, "--fps", "30"});
     int status = 0;

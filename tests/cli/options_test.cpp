@@ -109,7 +109,7 @@ TEST(PlanBake, EveryOutputTypeOfTheTable) {
         if (f.command != OutputCommand::bake) continue;
         BakePlan plan = plan_bake(bake_flags(std::string("out/") + f.example));
         EXPECT_EQ(plan.format, &f);
-        EXPECT_EQ(plan.sink.pattern.has_value(), f.files == OutputFiles::per_frame) << f.name;
+        EXPECT_EQ(plan.sink.pattern.has_value(), f.files == OutputFiles::either) << f.name;
     }
 }
 
@@ -149,10 +149,53 @@ TEST(PlanBake, BadValuesNameTheFlagAndTheChoices) {
                   f.output = "f_%04d.pyl";
               }).rfind("f_%04d.pyl: unknown output type (did you mean \".ply\"?)", 0),
               0u);
-    EXPECT_EQ(with([](BakeFlags& f) { f.output = "frames/f.ply"; }),
-              "frames/f.ply: one mesh per frame needs a frame number field, e.g. frame_%04d.ply");
+    EXPECT_EQ(with([](BakeFlags& f) {
+                  f.output = "a.glb";
+                  f.time = 0.5;
+                  f.given = {"--time"};
+              }),
+              "--time bakes the pose at one time to one mesh file (-o still.ply), not to a.glb");
+    EXPECT_EQ(with([](BakeFlags& f) {
+                  f.output = "f_%04d.obj";
+                  f.time = 0.5;
+                  f.given = {"--time"};
+              }),
+              "--time bakes the pose at one time to one mesh file (-o still.obj), not to "
+              "f_%04d.obj");
+    EXPECT_EQ(with([](BakeFlags& f) {
+                  f.output = "still.ply";
+                  f.time = 0.5;
+                  f.timing.frames = "3";
+                  f.given = {"--time", "--frames"};
+              }).rfind("--time and --frames: give one of them", 0),
+              0u);
+    EXPECT_EQ(with([](BakeFlags& f) {
+                  f.output = "still.ply";
+                  f.time = NAN;
+                  f.given = {"--time"};
+              }).rfind("--time nan: ", 0),
+              0u);
     EXPECT_NE(with([](BakeFlags& f) { f.output = "f_%d_%d.obj"; }).find("f_%d_%d.obj"),
               std::string::npos);
+}
+
+TEST(PlanBake, OneMeshFileTakesOneFrame) {
+    BakePlan plan = plan_bake(bake_flags("frames/still.ply"));
+    EXPECT_FALSE(plan.sink.pattern);
+    const std::string hint = "or --frames F, or --time T, for one frame";
+    check_one_frame_per_file(*plan.format, "frames/still.ply", plan.sink.pattern, 1, hint);
+    EXPECT_EQ(input_error([&] {
+                  check_one_frame_per_file(*plan.format, "frames/still.ply", plan.sink.pattern, 41,
+                                           hint);
+              }),
+              "frames/still.ply: 41 frames need a frame number field, e.g. frame_%04d.ply (or "
+              "--frames F, or --time T, for one frame)");
+    BakePlan glb = plan_bake(bake_flags("a.glb"));  // one file for the whole run
+    check_one_frame_per_file(*glb.format, "a.glb", glb.sink.pattern, 41, hint);
+    Timeline timeline = make_timeline(3, 0, {}, 30);  // keys at 0, 0.2, 0.4 s
+    check_key_time("--time", 0.4, timeline);
+    EXPECT_EQ(input_error([&] { check_key_time("--time", 0.5, timeline); }),
+              "--time 0.5: outside the keyframe times 0 to 0.4 s");
 }
 
 TEST(PlanBake, ThreadsOnlyWhenGivenAndInRange) {
@@ -333,7 +376,7 @@ TEST(PlanRender, FitToPosesChecksPoseTimeAndStill) {
     job = plan_render(late);
     EXPECT_EQ(input_error([&] {
                   fit_render_to_poses(job, late, poses, timeline);
-              }).rfind("--time 0.500000: outside the keyframe times", 0),
+              }).rfind("--time 0.5: outside the keyframe times", 0),
               0u);
 }
 #endif

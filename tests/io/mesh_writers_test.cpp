@@ -48,7 +48,7 @@ TEST_P(FrameMeshes, RoundTripThroughOurReaderWithPolygonsAndColours) {
     auto [ext, ascii] = GetParam();
     std::string dir = test::scratch_dir("writers_" + ext.substr(1) + (ascii ? "_ascii" : ""));
     PoseSet set = quad_poses(true);
-    auto sink = make_frame_mesh_writer(*parse_frame_pattern(dir + "/f_%03d" + ext),
+    auto sink = make_frame_mesh_writer(parse_frame_pattern(dir + "/f_%03d" + ext), "",
                                        *mesh_format_for("f" + ext), ascii);
     auto outputs = run_sink(set, *sink, {1, 5});
     ASSERT_EQ(outputs.size(), 4u);
@@ -83,7 +83,7 @@ TEST(FrameMeshes, BinaryPlyBytesAreExactlyHeaderVerticesFaces) {
     std::string dir = test::scratch_dir("writers_bytes");
     PoseSet set = quad_poses(false);
     auto sink =
-        make_frame_mesh_writer(*parse_frame_pattern(dir + "/f_%d.ply"), MeshFormat::ply, false);
+        make_frame_mesh_writer(parse_frame_pattern(dir + "/f_%d.ply"), "", MeshFormat::ply, false);
     run_sink(set, *sink, {0, 1});
     std::string bytes = test::read_file(dir + "/f_0.ply");
     size_t header = bytes.find("end_header\n") + 11;
@@ -93,6 +93,19 @@ TEST(FrameMeshes, BinaryPlyBytesAreExactlyHeaderVerticesFaces) {
     float x1;
     std::memcpy(&x1, bytes.data() + header + 12, 4);
     EXPECT_EQ(x1, 1.0f);
+}
+
+TEST(FrameMeshes, WithoutAFrameFieldOneFrameGoesToTheOneFile) {
+    std::string dir = test::scratch_dir("writers_still");
+    PoseSet set = quad_poses(false);
+    auto sink = make_frame_mesh_writer(std::nullopt, dir + "/still.ply", MeshFormat::ply, false);
+    EXPECT_EQ(run_sink(set, *sink, {3, 4}), std::vector<std::string>{dir + "/still.ply"});
+    // Frame 3 of 5 at 10 fps is t = 0.3 s, linear between poses 1 (s = 2) and 2 (s = 3).
+    EXPECT_FLOAT_EQ(read_mesh(dir + "/still.ply").positions[3], 2.5f);
+    EXPECT_EQ(fs::directory_iterator(dir)->path().filename(), "still.ply");  // nothing else
+
+    auto two = make_frame_mesh_writer(std::nullopt, dir + "/two.ply", MeshFormat::ply, false);
+    EXPECT_THROW(run_sink(set, *two, {0, 2}), InputError);
 }
 
 TEST(Pc2, HeaderAndFramesMatchTheBlend) {

@@ -174,6 +174,47 @@ TEST(RenderCommand, FarmSplitsRenderTheFramesOfOneWholeRun) {
     }
 }
 
+TEST(RenderCommand, SkipExistingRendersOnlyTheMissingFramesAndDryRunWritesNothing) {
+    std::string dir = test::scratch_dir("render_skip");
+    const std::vector<std::string> args = {wave_dir(), "-o", dir + "/f_%02d.png", "--width", "96",
+                                           "--height", "72", "--frames",          "0:6"};
+    render_ok(args);
+    const std::string redone = test::read_file(dir + "/f_04.png");
+    test::write_file(dir + "/f_02.png", "kept as it is");  // skipped: never read or rewritten
+    fs::remove(dir + "/f_04.png");
+    std::vector<std::string> again = {"render"};
+    again.insert(again.end(), args.begin(), args.end());
+    again.insert(again.end(), {"--skip-existing", "--json"});
+    auto r = run_keybake(again);
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["kept_existing"], 5);
+    EXPECT_EQ(j["outputs"], nlohmann::json::array({dir + "/f_04.png"}));
+    EXPECT_EQ(test::read_file(dir + "/f_02.png"), "kept as it is");
+    EXPECT_EQ(test::read_file(dir + "/f_04.png"), redone);  // the frame one whole run renders
+
+    std::string dry = test::scratch_dir("render_dry");
+    r = run_keybake({"render", wave_dir(), "-o", dry + "/t_%02d.png", "--turntable", "12",
+                     "--frames", "4:", "--contact-sheet", dry + "/sheet.png", "--dry-run",
+                     "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["render"], "turntable");
+    EXPECT_EQ(j["frames"], 8);
+    EXPECT_EQ(j["keyframes"].size(), 11u);
+    EXPECT_EQ(j["outputs"].size(), 9u);
+    EXPECT_EQ(j["outputs"][0], dry + "/t_04.png");
+    EXPECT_EQ(j["outputs"][8], dry + "/sheet.png");
+    EXPECT_TRUE(fs::is_empty(dry));
+
+    r = run_keybake({"render", wave_dir(), "-o", dry + "/a.gif", "--skip-existing"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err,
+              "Error: --skip-existing is for one image per frame (-o "
+              "frames/frame_%04d.png), not " +
+                  dry + "/a.gif\n");
+}
+
 TEST(RenderCommand, TurntableComesBackToItsStartAndIsMirroredHalfWay) {
     std::string out = test::scratch_dir("render_turntable");
     const std::vector<std::string> common = {"--turntable", "8",   "--width",      "160",
