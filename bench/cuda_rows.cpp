@@ -28,7 +28,8 @@ void bench_cuda(const BenchOptions& options, std::vector<BenchRow>& rows) {
     if (!options.quick) sizes.push_back(10000000);
     try {
         for (size_t m : sizes) {
-            CudaBlendTiming t = time_cuda_blend(m, options.quick ? 50 : 200, 256);
+            // Chunked as a bake launches it (docs/cuda.md#data-movement).
+            CudaBlendTiming t = time_cuda_blend(m, options.quick ? 50 : 200, 256, size_t(1) << 19);
             BenchRow row;
             char name[64];
             std::snprintf(name, sizeof name, "blend m=%zu%s bezier2 (cuda)",
@@ -38,7 +39,7 @@ void bench_cuda(const BenchOptions& options, std::vector<BenchRow>& rows) {
             row.unit = "GB/s";
             row.limit = t.copy_gbs();
             row.limit_name = "device copy";
-            row.target = m >= 1000000 ? 0.7 : 0;
+            row.target = m >= 10000000 ? 0.8 : 0;  // judged beyond L2 only (docs/cuda.md)
             char note[160];
             std::snprintf(note, sizeof note, "%.1f us/frame kernel, %s", t.kernel_ms * 1e3,
                           device.name.c_str());

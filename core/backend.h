@@ -12,6 +12,12 @@ namespace kb {
 
 class ThreadPool;
 
+// A host array of `floats` floats.
+struct HostBuffer {
+    float* data = nullptr;
+    size_t floats = 0;
+};
+
 class Backend {
 public:
     virtual ~Backend() = default;
@@ -20,6 +26,10 @@ public:
     // positions: #V by 3 floats. colors: #V by 4 floats, or null; written only when the
     // pose set blends colours.
     virtual void blend(const std::vector<KeyWeight>& weights, float* positions, float* colors) = 0;
+    // The frame buffers the caller will blend into, for as long as it uses them (the bake
+    // loop's two); an empty list releases them. A GPU backend pins them (cudaHostRegister)
+    // and copies frames straight into them; the CPU backend has no use for it.
+    virtual void use_frame_buffers(const std::vector<HostBuffer>& buffers) {}
 };
 
 // Blends on the pool's threads, reading the pose set in place (it must outlive the backend).

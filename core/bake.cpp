@@ -101,6 +101,20 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
             positions[b].resize(3 * m);
             if (poses.blends_colors()) colors[b].resize(4 * m);
         }
+    // The backend may pin the buffers for the bake (released before they are freed).
+    struct FrameBuffersInUse {
+        Backend& backend;
+        ~FrameBuffersInUse() { backend.use_frame_buffers({}); }
+    };
+    std::optional<FrameBuffersInUse> in_use;
+    if (blend) {
+        std::vector<HostBuffer> buffers;
+        for (auto* group : {&positions, &colors})
+            for (std::vector<float>& b : *group)
+                if (!b.empty()) buffers.push_back({b.data(), b.size()});
+        backend.use_frame_buffers(buffers);
+        in_use.emplace(FrameBuffersInUse{backend});
+    }
     FrameWeights frames[2];
     int slot = 0, latest = -1;
     std::vector<KeyWeight> latest_weights;

@@ -3,6 +3,7 @@
 #include <cuda_runtime_api.h>
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,13 +20,20 @@ void check(cudaError_t e, const char* what) {
                                  cudaGetErrorString(e) + ")");
 }
 
-// Median milliseconds of `runs` timed calls of `work` on `stream`, after 10 untimed ones.
+// Median milliseconds of `runs` timed calls of `work` on `stream`, after untimed ones for at
+// least 200 ms (and 10 calls): a few µs of warm-up leave the clocks low.
 template <class Work>
 double median_ms(int runs, cudaStream_t stream, Work&& work) {
     cudaEvent_t start, stop;
     check(cudaEventCreate(&start), "cudaEventCreate");
     check(cudaEventCreate(&stop), "cudaEventCreate");
-    for (int i = 0; i < 10; ++i) check(work(), "warm-up");
+    auto warm_start = std::chrono::steady_clock::now();
+    for (int i = 0;
+         i < 10 || std::chrono::steady_clock::now() - warm_start < std::chrono::milliseconds(200);
+         ++i) {
+        check(work(), "warm-up");
+        if (i % 8 == 7) check(cudaStreamSynchronize(stream), "cudaStreamSynchronize");
+    }
     check(cudaStreamSynchronize(stream), "cudaStreamSynchronize");
     std::vector<float> ms(size_t(std::max(runs, 1)));
     for (float& t : ms) {
@@ -59,13 +67,15 @@ struct DeviceBuffers {
 
 }  // namespace
 
-CudaBlendTiming time_cuda_blend(size_t m, int runs, int block) {
+CudaBlendTiming time_cuda_blend(size_t m, int runs, int block, size_t chunk) {
     const size_t bytes = m * 3 * sizeof(float);  // one #V by 3 array
     DeviceBuffers memory;
     float* arrays[4];
     for (float*& a : arrays) a = memory.make<float>(bytes);
     char* src = memory.make<char>(2 * bytes);
     char* dst = memory.make<char>(2 * bytes);
+    void* host = nullptr;
+    check(cudaMallocHost(&host, std::max<size_t>(bytes, 16)), "cudaMallocHost");
     cudaStream_t stream;
     check(cudaStreamCreate(&stream), "cudaStreamCreate");
 
@@ -73,22 +83,37 @@ CudaBlendTiming time_cuda_blend(size_t m, int runs, int block) {
     keys.count = 3;
     for (int k = 0; k < 3; ++k) keys.keys[k] = arrays[k];
     keys.weights[0] = 0.25f, keys.weights[1] = 0.5f, keys.weights[2] = 0.25f;
+    const size_t step = chunk == 0 ? std::max<size_t>(m, 1) : chunk;
     CudaBlendTiming t;
     try {
-        // One launch over all m vertices: grid = ceil(m / block), the paper's rule.
+        // The chunks a bake launches (grid = ceil(n / block) each, the paper's rule).
         t.kernel_ms = median_ms(runs, stream, [&] {
-            return cuda::launch_blend_fixed(keys, 3, 0, m, arrays[3], block, stream);
+            for (size_t first = 0; first < m; first += step) {
+                cudaError_t e = cuda::launch_blend_fixed(keys, 3, first, std::min(step, m - first),
+                                                         arrays[3], block, stream);
+                if (e != cudaSuccess) return e;
+            }
+            return cudaSuccess;
         });
         // 2 x bytes copied = 2 x bytes read + 2 x bytes written: the kernel's 3 reads + 1 write.
         t.copy_ms = median_ms(runs, stream, [&] {
             return cudaMemcpyAsync(dst, src, 2 * bytes, cudaMemcpyDeviceToDevice, stream);
         });
+        t.d2h_ms = median_ms(runs, stream, [&] {
+            return cudaMemcpyAsync(host, arrays[3], bytes, cudaMemcpyDeviceToHost, stream);
+        });
+        t.h2d_ms = median_ms(runs, stream, [&] {
+            return cudaMemcpyAsync(arrays[0], host, bytes, cudaMemcpyHostToDevice, stream);
+        });
     } catch (...) {
         cudaStreamDestroy(stream);
+        cudaFreeHost(host);
         throw;
     }
     cudaStreamDestroy(stream);
+    cudaFreeHost(host);
     t.traffic_bytes = 4.0 * double(bytes);
+    t.frame_bytes = double(bytes);
     return t;
 }
 

@@ -2,8 +2,10 @@
 //
 // Per frame: the weights go down as kernel parameters (past 4 keys, one small copy of
 // weights and key pointers), the blend kernel runs on chunks of vertices that alternate
-// between two streams, and each chunk comes back into one of two pinned buffers; while the
-// GPU computes and copies chunk c the host copies chunk c - 1 into the caller's frame.
+// between two streams, and each chunk is copied back while the next one computes: straight
+// into the caller's frame when it is one of the buffers use_frame_buffers pinned (the bake
+// loop's), else into one of two pinned staging buffers, from which the host copies chunk
+// c - 1 into the caller's frame while the GPU computes and copies chunk c.
 #include <cuda_runtime_api.h>
 
 #include <algorithm>
@@ -64,11 +66,13 @@ struct CudaBackend::Impl {
 
     CudaTransfers transfers;
     std::vector<void*> device_blocks, host_blocks;
+    std::vector<HostBuffer> registered;  // caller buffers pinned by use_frame_buffers
 
     ~Impl() {
         // Nothing in flight may write into memory that is about to go away.
         for (cudaStream_t s : streams)
             if (s) cudaStreamSynchronize(s);
+        unregister_buffers();
         for (void* p : device_blocks) cudaFree(p);
         for (void* p : host_blocks) cudaFreeHost(p);
         for (cudaEvent_t e : chunk_done)
@@ -118,6 +122,19 @@ struct CudaBackend::Impl {
         return limit;
     }
 
+    void unregister_buffers() {
+        for (const HostBuffer& b : registered) cudaHostUnregister(b.data);
+        registered.clear();
+        cudaGetLastError();
+    }
+
+    // True when [p, p + floats) lies in a pinned caller buffer.
+    bool pinned_by_caller(const float* p, size_t floats) const {
+        for (const HostBuffer& b : registered)
+            if (p >= b.data && p + floats <= b.data + b.floats) return true;
+        return false;
+    }
+
     void upload(float* device, const std::vector<float>& host) {
         check(cudaMemcpy(device, host.data(), host.size() * sizeof(float), cudaMemcpyHostToDevice),
               "uploading a keyframe (cudaMemcpy)");
@@ -135,24 +152,30 @@ struct CudaBackend::Impl {
         check(cudaEventRecord(inputs_ready, streams[0]), "cudaEventRecord");
         check(cudaStreamWaitEvent(streams[1], inputs_ready, 0), "cudaStreamWaitEvent");
         const size_t chunks = (vertices + chunk - 1) / chunk;
+        // Pinned by the caller: every chunk goes straight into host_out, and the host only
+        // waits for the last chunk of each stream. Else chunk c - 1 is copied out of its
+        // staging buffer while chunk c computes, before that buffer is used again.
+        const bool direct = pinned_by_caller(host_out, vertices * size_t(C));
         auto finish = [&](size_t c) {
             int s = int(c & 1);
             size_t first = c * chunk, n = std::min(chunk, vertices - first);
             check(cudaEventSynchronize(chunk_done[s]),
                   std::string(kernel) + " or its copy back to the host");
-            std::memcpy(host_out + C * first, pinned[s], n * C * sizeof(float));
+            if (!direct) std::memcpy(host_out + C * first, pinned[s], n * C * sizeof(float));
         };
         try {
             for (size_t c = 0; c < chunks; ++c) {
                 int s = int(c & 1);
                 size_t first = c * chunk, n = std::min(chunk, vertices - first);
+                float* to = direct ? host_out + C * first : pinned[s];
                 check(launch(first, n, streams[s]), std::string("launching ") + kernel);
-                check(cudaMemcpyAsync(pinned[s], device_out + C * first, n * C * sizeof(float),
+                check(cudaMemcpyAsync(to, device_out + C * first, n * C * sizeof(float),
                                       cudaMemcpyDeviceToHost, streams[s]),
                       "copying a frame back (cudaMemcpyAsync)");
                 check(cudaEventRecord(chunk_done[s], streams[s]), "cudaEventRecord");
-                if (c > 0) finish(c - 1);
+                if (c > 0 && !direct) finish(c - 1);
             }
+            if (direct && chunks > 1) finish(chunks - 2);  // the other stream's last chunk
             finish(chunks - 1);
         } catch (...) {
             for (cudaStream_t st : streams) cudaStreamSynchronize(st);
@@ -160,6 +183,7 @@ struct CudaBackend::Impl {
             throw;
         }
         transfers.frame_bytes_up += vertices * C * sizeof(float);
+        if (direct && C == 3) transfers.direct_frames += 1;
     }
 
     void blend_fixed(const std::vector<KeyWeight>& weights, const std::vector<float*>& keys, int C,
@@ -258,6 +282,10 @@ CudaBackend::CudaBackend(const PoseSet& poses, const CudaOptions& options)
     }
     check(cudaEventCreateWithFlags(&d.inputs_ready, cudaEventDisableTiming), "cudaEventCreate");
     d.pinned_args = d.pinned_alloc(d.args_bytes);
+    // cudaMemcpy from pageable memory may return before its DMA has landed, and the kernels
+    // run on non-blocking streams, which do not wait for the legacy default stream: every
+    // upload must be complete before the first launch.
+    check(cudaDeviceSynchronize(), "waiting for the keyframe uploads (cudaDeviceSynchronize)");
 }
 
 CudaBackend::~CudaBackend() = default;
@@ -268,6 +296,10 @@ std::string CudaBackend::name() const {
 
 void CudaBackend::blend(const std::vector<KeyWeight>& weights, float* positions, float* colors) {
     Impl& d = *impl_;
+    if (weights.size() > d.positions.size())  // pinned_args holds one entry per keyframe
+        throw std::invalid_argument("CudaBackend::blend: " + std::to_string(weights.size()) +
+                                    " weights for " + std::to_string(d.positions.size()) +
+                                    " keyframes");
     for (const KeyWeight& kw : weights)
         if (kw.key >= d.positions.size())
             throw std::out_of_range("CudaBackend::blend: keyframe " + std::to_string(kw.key) +
@@ -326,6 +358,22 @@ void CudaBackend::set_triangles(const std::vector<uint32_t>& triangles) {
     up(d.vertex_offsets, offsets.data(), offsets.size() * sizeof(uint32_t));
     up(d.vertex_triangles, list.data(), list.size() * sizeof(uint32_t));
     d.triangle_count = t_count;
+    // As in the constructor: the normal kernels run on a non-blocking stream.
+    check(cudaDeviceSynchronize(), "waiting for the triangle uploads (cudaDeviceSynchronize)");
+}
+
+void CudaBackend::use_frame_buffers(const std::vector<HostBuffer>& buffers) {
+    Impl& d = *impl_;
+    for (cudaStream_t s : d.streams) check(cudaStreamSynchronize(s), "cudaStreamSynchronize");
+    d.unregister_buffers();
+    for (const HostBuffer& b : buffers) {
+        if (!b.data || b.floats == 0) continue;
+        if (cudaHostRegister(b.data, b.floats * sizeof(float), cudaHostRegisterDefault) ==
+            cudaSuccess)
+            d.registered.push_back(b);
+        else
+            cudaGetLastError();  // not pinnable here: that buffer goes through staging
+    }
 }
 
 void CudaBackend::blend_with_normals(const std::vector<KeyWeight>& weights, float* positions,

@@ -1,7 +1,8 @@
 #pragma once
 // The CUDA backend (docs/cuda.md): keyframes uploaded once and resident on device 0, one
-// blend kernel per frame (one thread per vertex), frames copied back through pinned buffers
-// on two streams. No CUDA header is needed to use it.
+// blend kernel per frame (one thread per vertex), frames copied back on two streams, straight
+// into the caller's pinned frame buffers (use_frame_buffers) or through pinned staging
+// buffers. No CUDA header is needed to use it.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -50,6 +51,7 @@ struct CudaTransfers {
                                     // or, past 4 keys, a weight + pointer array)
     uint64_t frame_bytes_up = 0;    // device -> host: the blended frames (and normals)
     uint64_t frames = 0;            // blend calls
+    uint64_t direct_frames = 0;     // of those, copied straight into pinned caller buffers
     uint64_t topology_bytes = 0;    // host -> device, triangles and vertex lists (once)
 };
 
@@ -71,6 +73,10 @@ public:
 
     std::string name() const override;
     void blend(const std::vector<KeyWeight>& weights, float* positions, float* colors) override;
+    // Pins the caller's frame buffers (cudaHostRegister): a frame blended into one of them is
+    // copied back straight into it, chunk by chunk, with no staging copy on the host. A
+    // buffer that cannot be pinned is used through the staging buffers as before.
+    void use_frame_buffers(const std::vector<HostBuffer>& buffers) override;
 
     // Uploads the triangles (#T by 3 indices, as from core/triangulate.h) and their
     // vertex -> triangle lists, once, for blend_with_normals.

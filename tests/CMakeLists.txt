@@ -6,13 +6,17 @@ find_package(TinyGLTF REQUIRED)  # reads back what the glTF writer wrote
 
 file(GLOB_RECURSE KB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")
+# The tests that use the GPU go to keybake_gpu_tests (below), run one at a time.
+set(KB_GPU_TEST_SOURCES ${KB_TEST_SOURCES})
+list(FILTER KB_GPU_TEST_SOURCES INCLUDE REGEX "/tests/cuda/(cuda_[a-z_]+|device_cli)_test\\.cpp$")
+list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/cuda/(cuda_[a-z_]+|device_cli)_test\\.cpp$")
 if(NOT TARGET keybake_render)
   list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/render/")
 endif()
 if(NOT TARGET keybake_cuda)
   # blend_body_test (the shared kernel body on the CPU) and device_cli_test (--device with and
   # without CUDA) need no CUDA build.
-  list(FILTER KB_TEST_SOURCES EXCLUDE REGEX "/tests/cuda/cuda_[a-z_]+_test\\.cpp$")
+  list(FILTER KB_GPU_TEST_SOURCES EXCLUDE REGEX "/tests/cuda/cuda_[a-z_]+_test\\.cpp$")
 endif()
 
 add_executable(keybake_tests ${KB_TEST_SOURCES} support/fixtures.cpp)
@@ -33,3 +37,15 @@ if(TARGET keybake_render)
 endif()
 include(GoogleTest)
 gtest_discover_tests(keybake_tests DISCOVERY_TIMEOUT 60)
+
+# GPU tests (they skip without a usable device): one at a time under ctest -j, so a card in
+# exclusive-process mode, or one that a benchmark is timing, is never shared between them.
+add_executable(keybake_gpu_tests ${KB_GPU_TEST_SOURCES} support/fixtures.cpp)
+target_compile_options(keybake_gpu_tests PRIVATE ${KB_WARNINGS})
+target_link_libraries(keybake_gpu_tests PRIVATE keybake_cli keybake_figure OpenMeshCore
+                                                TinyGLTF::TinyGLTF GTest::gtest_main)
+target_compile_definitions(keybake_gpu_tests PRIVATE
+  KEYBAKE_EXE="$<TARGET_FILE:keybake>" KEYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(keybake_gpu_tests keybake)
+gtest_discover_tests(keybake_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK gpu)
+

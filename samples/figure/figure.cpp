@@ -665,4 +665,12 @@ std::vector<kb::Mesh> make_figure_poses(const FigureOptions& options) {
     return poses;
 }
 
+PoseSet make_figure_pose_set(const FigureOptions& options) {
+    PoseSet set;
+    int k = 0;
+    for (Mesh& m : make_figure_poses(options))
+        add_pose(set, std::move(m), "k" + std::to_string(k++));
+    return set;
+}
+
 }  // namespace kb

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "core/pose_set.h"
 
 namespace kb {
 
@@ -25,5 +26,8 @@ struct FigureOptions {
 // All poses share vertex count and faces; deterministic. Throws std::invalid_argument
 // when keyframes < 1.
 std::vector<kb::Mesh> make_figure_poses(const FigureOptions& options);
+
+// The same poses as one pose set (keyframes named "k0", "k1", …), for in-memory bakes.
+PoseSet make_figure_pose_set(const FigureOptions& options);
 
 }  // namespace kb

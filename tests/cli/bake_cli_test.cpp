@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cli/options.h"
 #include "core/schemes.h"
 #include "core/timeline.h"
 #include "io/mesh_reader.h"
@@ -65,7 +66,9 @@ TEST_P(BakeEveryScheme, EveryFrameEqualsTheFloat64Evaluation) {
     EXPECT_EQ(j["first_frame"], 0);
     EXPECT_EQ(j["keyframes"], 11);
     EXPECT_EQ(j["scheme"], scheme);
-    EXPECT_EQ(j["device"], "cpu");
+    // --device auto: the GPU where one answers (the frames must agree all the same).
+    const std::string device = j["device"];
+    EXPECT_EQ(device.rfind(choose_device("auto").cuda ? "cuda:" : "cpu", 0), 0u) << device;
     EXPECT_EQ(j["outputs"].size(), 61u);
     EXPECT_EQ(j["inputs"][1], in.dir + "/pose_2.ply") << "natural order";
 

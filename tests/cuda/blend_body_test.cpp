@@ -140,5 +140,23 @@ TEST(BlendKernelBody, WritesOnlyItsOwnVertex) {
     }
 }
 
+// Every product rounded, then every sum: what --fmad=false makes the GPU do. A build whose
+// -march has FMA (x86-64-v3, aarch64) contracts w*k + s into one rounding unless core/ is
+// built with -ffp-contract=off (core/CMakeLists.txt): this test then fails on such a host.
+TEST(BlendBody, NoFusedMultiplyAddOnTheCpu) {
+    Keys k = random_keys(3, 30000, 5);
+    std::vector<float> out(30000);
+    blend_range(k.pointers.data(), k.weights.data(), 3, out.data(), 0, out.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < out.size(); ++i) {
+        volatile float p0 = k.weights[0] * k.arrays[0][i], p1 = k.weights[1] * k.arrays[1][i],
+                       p2 = k.weights[2] * k.arrays[2][i];
+        volatile float s = p0 + p1;
+        volatile float unfused = s + p2;
+        differ += out[i] != unfused;
+    }
+    EXPECT_EQ(differ, 0u) << "the CPU blend fused multiply-adds";
+}
+
 }  // namespace
 }  // namespace kb

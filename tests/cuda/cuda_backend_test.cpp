@@ -22,10 +22,7 @@ PoseSet figure_poses(int keyframes, size_t vertices) {
     FigureOptions o;
     o.keyframes = keyframes;
     o.target_vertices = vertices;
-    PoseSet set;
-    int k = 0;
-    for (Mesh& m : make_figure_poses(o)) add_pose(set, std::move(m), "k" + std::to_string(k++));
-    return set;
+    return make_figure_pose_set(o);
 }
 
 PoseSet random_poses(size_t keys, size_t vertices, bool colors, unsigned seed = 11) {
@@ -72,7 +69,10 @@ void compare_scheme(const PoseSet& poses, Scheme scheme, CudaBackend& gpu, Backe
     std::vector<float> gp(3 * m), cp(3 * m), gc(4 * m), cc(4 * m);
     for (int64_t f = 0; f < timeline.frame_count(); f += frame_step) {
         auto w = scheme_weights(scheme, timeline.key_times, timeline.frame_time(f));
-        std::fill(gp.begin(), gp.end(), -7.0f);
+        // A sentinel in both outputs every frame: a copy that stopped after frame 0 (or never
+        // wrote the colours) cannot pass on the previous frame's values.
+        std::fill(gp.begin(), gp.end(), std::nanf(""));
+        std::fill(gc.begin(), gc.end(), std::nanf(""));
         gpu.blend(w, gp.data(), gc.data());
         cpu.blend(w, cp.data(), cc.data());
         std::string what = std::string(scheme_name(scheme)) + " frame " + std::to_string(f);
@@ -117,6 +117,54 @@ TEST(CudaBackendGpu, AgreesWithTheCpuForEveryScheme) {
     }
 }
 
+// The chunked copy-back (many chunks on both streams) for every scheme over whole
+// animations, through the staging buffers and straight into pinned caller buffers.
+TEST(CudaBackendGpu, SmallChunksAgreeForEverySchemeStagedAndDirect) {
+    KB_NEED_GPU();
+    PoseSet poses = figure_poses(7, 30000);
+    ThreadPool pool(4);
+    auto cpu = make_cpu_backend(poses, pool);
+    for (size_t chunk : {size_t(1000), size_t(4099)})
+        for (bool direct : {false, true}) {
+            CudaOptions o;
+            o.chunk_vertices = chunk;
+            CudaBackend gpu(poses, o);
+            const size_t m = poses.vertex_count();
+            std::vector<float> gp(3 * m), cp(3 * m), gc(4 * m), cc(4 * m);
+            if (direct) gpu.use_frame_buffers({{gp.data(), gp.size()}, {gc.data(), gc.size()}});
+            Timeline timeline = make_timeline(poses.keyframe_count(), 0, {}, 30);
+            for (Scheme scheme : all_schemes())
+                for (int64_t f = 0; f < timeline.frame_count(); f += 2) {
+                    auto w = scheme_weights(scheme, timeline.key_times, timeline.frame_time(f));
+                    std::fill(gp.begin(), gp.end(), std::nanf(""));
+                    std::fill(gc.begin(), gc.end(), std::nanf(""));
+                    gpu.blend(w, gp.data(), gc.data());
+                    cpu->blend(w, cp.data(), cc.data());
+                    std::string what = std::string(scheme_name(scheme)) + " frame " +
+                                       std::to_string(f) + " chunk " + std::to_string(chunk) +
+                                       (direct ? " direct" : " staged");
+                    expect_agree(gp, cp, what + " positions");
+                    expect_agree(gc, cc, what + " colours");
+                    if (HasFailure()) return;
+                }
+            CudaTransfers t = gpu.transfers();
+            EXPECT_EQ(t.direct_frames, direct ? t.frames : 0u)
+                << (direct ? "every frame copied straight back" : "every frame staged");
+            gpu.use_frame_buffers({});
+        }
+}
+
+// Weights beyond the keyframe count are refused before the pinned weight buffer overflows.
+TEST(CudaBackendGpu, MoreWeightsThanKeyframesIsRefused) {
+    KB_NEED_GPU();
+    PoseSet poses = random_poses(5, 1000, false);
+    CudaBackend gpu(poses);
+    std::vector<KeyWeight> w;
+    for (uint32_t j = 0; j < 6; ++j) w.push_back({j % 5, 1.0 / 6});
+    std::vector<float> out(3 * 1000);
+    EXPECT_THROW(gpu.blend(w, out.data(), nullptr), std::invalid_argument);
+}
+
 TEST(CudaBackendGpu, AgreesForEveryKeyCountIncludingTheGlobalBezier) {
     KB_NEED_GPU();
     ThreadPool pool(4);
@@ -147,7 +195,7 @@ TEST(CudaBackendGpu, EveryBlockAndChunkSizeGivesTheSameFrame) {
             o.block = block;
             o.chunk_vertices = chunk;
             CudaBackend gpu(poses, o);
-            std::vector<float> gp(cp.size(), -7.0f), gc(cc.size(), -7.0f);
+            std::vector<float> gp(cp.size(), std::nanf("")), gc(cc.size(), std::nanf(""));
             gpu.blend(w, gp.data(), gc.data());
             std::string what = "block " + std::to_string(block) + " chunk " + std::to_string(chunk);
             expect_agree(gp, cp, what);

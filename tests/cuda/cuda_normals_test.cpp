@@ -21,9 +21,7 @@ TEST(CudaNormalsGpu, EqualTheCpuNormalsOfEveryFrame) {
     FigureOptions o;
     o.keyframes = 7;
     o.target_vertices = 30000;
-    PoseSet poses;
-    int k = 0;
-    for (Mesh& m : make_figure_poses(o)) add_pose(poses, std::move(m), std::to_string(k++));
+    PoseSet poses = make_figure_pose_set(o);
     const size_t m = poses.vertex_count();
     std::vector<uint32_t> tris =
         triangulate(poses.positions[0].data(), m, poses.face_offsets, poses.face_indices);
