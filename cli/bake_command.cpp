@@ -85,6 +85,7 @@ int run_bake(const BakeFlags& s) {
     std::vector<std::string> paths = input_paths(s.inputs, s.ext, own);
     std::vector<std::string> warnings;
     PoseSet poses = load_poses(paths, pool, warnings);
+    choose_texture(poses, s.texture, s.no_texture, warnings);
     if (poses.keyframe_count() < 2)
         throw InputError("at least 2 keyframes are needed to bake, got " +
                          std::to_string(poses.keyframe_count()) +
@@ -187,6 +188,8 @@ int run_bake(const BakeFlags& s) {
                             {"threads", pool.thread_count()},
                             {"outputs", sink->outputs()},
                             {"kept_existing", kept},
+                            {"texture_coordinates", poses.has_uvs()},
+                            {"texture", poses.texture},
                             {"stale_frames", s.clean ? 0 : stale.size()},
                             {"cleaned", s.clean ? stale.size() : 0},
                             {"warnings", warnings},
@@ -239,6 +242,12 @@ Command add_bake_command(CLI::App& app) {
         ->group("Timing");
     cmd->add_flag("--ascii", s->ascii, "ASCII PLY instead of binary little-endian")
         ->group("Mesh output");
+    cmd->add_option("--texture", s->texture,
+                    "Base colour texture (PNG or JPEG) for the outputs, instead of the one the "
+                    "poses name")
+        ->group("Appearance");
+    cmd->add_flag("--no-texture", s->no_texture, "Write neither texture coordinates nor a texture")
+        ->group("Appearance");
     cmd->add_option("--gltf-curve", s->gltf_curve,
                     "sampled (LINEAR key per frame) or exact (CUBICSPLINE at segment boundaries)")
         ->capture_default_str()

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/suggest.h"
 #include "io/inputs.h"
+#include "io/texture_file.h"
 #ifdef KEYBAKE_HAS_CUDA
 #include "cuda/cuda_backend.h"
 #endif
@@ -174,6 +175,12 @@ BakePlan plan_bake(const BakeFlags& f) {
                                              : ".ply") +
                              "), not to " + f.output);
     }
+    if (!f.texture.empty() && f.no_texture)
+        throw InputError("--texture and --no-texture: give one of them");
+    if (!f.texture.empty()) {  // given by the user: a problem is an input error (exit 2)
+        std::string problem;
+        if (!read_texture_file(f.texture, problem)) throw InputError("--texture " + problem);
+    }
     for (auto [given, flag] : {std::pair{f.skip_existing, "--skip-existing"}, {f.clean, "--clean"}})
         if (given && !plan.sink.pattern)
             throw InputError(std::string(flag) +
@@ -188,6 +195,36 @@ BakePlan plan_bake(const BakeFlags& f) {
     g.compress = f.compress;
     g.z_up = f.up == "z";
     return plan;
+}
+
+void choose_texture(PoseSet& poses, const std::string& texture_flag, bool no_texture,
+                    std::vector<std::string>& warnings) {
+    if (no_texture) {
+        poses.uvs.clear();
+        poses.texture.clear();
+        return;
+    }
+    const std::string named = poses.names.empty() ? "the poses" : poses.names[0];
+    if (!texture_flag.empty()) {
+        poses.texture = texture_flag;
+        if (!poses.has_uvs())
+            warnings.push_back("--texture " + texture_flag + ": " + named +
+                               " has no texture coordinates; the texture is not used");
+        return;
+    }
+    if (poses.texture.empty()) return;
+    if (!poses.has_uvs()) {
+        warnings.push_back(named + " names the texture " + poses.texture +
+                           " but has no texture coordinates; the texture is not used");
+        poses.texture.clear();
+        return;
+    }
+    std::string problem;
+    if (!read_texture_file(poses.texture, problem)) {
+        warnings.push_back(problem + " (named by " + named +
+                           "): baked without it; --texture FILE gives one");
+        poses.texture.clear();
+    }
 }
 
 void check_key_time(const char* flag, double t, const Timeline& timeline) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/pose_set.h"
 #include "core/schemes.h"
 #include "core/timeline.h"
 #include "io/output_formats.h"
@@ -85,6 +86,8 @@ struct BakeFlags {
     std::string sparse = "auto";
     std::string up = "y";
     bool compress = false;
+    std::string texture;      // --texture FILE: the base colour texture (overrides the poses')
+    bool no_texture = false;  // --no-texture: neither texture coordinates nor texture
     int threads = 0;
     int cuda_block = 256;
     bool ascii = false;
@@ -105,6 +108,13 @@ struct BakePlan {
     SinkOptions sink;                      // for make_output_sink (notes not set)
 };
 BakePlan plan_bake(const BakeFlags& flags);
+
+// The appearance a run carries (docs/appearance.md), once the poses are read: --no-texture
+// drops the texture coordinates and the texture; --texture FILE (checked by plan_bake)
+// replaces the texture the poses name; a texture the poses name that cannot be read, or is
+// not a PNG/JPEG within the limits, is a warning (appended) and the run goes on without it.
+void choose_texture(PoseSet& poses, const std::string& texture_flag, bool no_texture,
+                    std::vector<std::string>& warnings);
 
 // --time `t` (flag names it) within the keyframe times, else InputError (render and bake).
 void check_key_time(const char* flag, double t, const Timeline& timeline);

@@ -11,6 +11,10 @@ namespace kb {
 struct Mesh {
     std::vector<float> positions;  // #V by 3, xyz interleaved
     std::vector<float> colors;     // #V by 4, RGBA in [0,1]; empty when the file has none
+    // #V by 2 texture coordinates as the file has them (u right, v up: origin bottom left);
+    // empty when the file has none.
+    std::vector<float> uvs;
+    std::string texture;  // the texture file the mesh names (PLY comment TextureFile), or ""
     // Polygon faces in CSR form: face f has vertices face_indices[face_offsets[f] ..
     // face_offsets[f+1]). face_offsets has face_count()+1 entries (or is empty: no faces).
     std::vector<uint32_t> face_offsets;
@@ -19,6 +23,7 @@ struct Mesh {
     size_t vertex_count() const { return positions.size() / 3; }
     size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
     bool has_colors() const { return !colors.empty(); }
+    bool has_uvs() const { return !uvs.empty(); }
 };
 
 // Axis-aligned bounds of positions; {0,0,0},{0,0,0} for an empty mesh.

@@ -16,12 +16,19 @@ struct PoseSet {
     std::vector<std::vector<float>> colors;
     std::vector<uint32_t> face_offsets;  // shared faces, CSR as in Mesh
     std::vector<uint32_t> face_indices;
+    // Texture coordinates, static like the faces: pose 0's (#V by 2, v up as in the files),
+    // which every pose must carry too; empty when the poses have none.
+    std::vector<float> uvs;
+    // The texture file: the one pose 0 names (resolved against its directory by
+    // load_poses), or --texture; "" for none.
+    std::string texture;
 
     size_t keyframe_count() const { return positions.size(); }
     size_t vertex_count() const { return positions.empty() ? 0 : positions[0].size() / 3; }
     size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
     bool has_colors() const { return !colors.empty(); }
     bool blends_colors() const { return colors.size() > 1; }
+    bool has_uvs() const { return !uvs.empty(); }
     // The colours keyframe k is drawn with: its own when colours blend, else pose 0's, or
     // null when the poses have none.
     const float* key_colors(size_t k) const {
@@ -33,10 +40,12 @@ struct PoseSet {
     }
 };
 
-// Adds `mesh` as the next keyframe. The first pose defines vertex count and faces; a later
-// pose that differs throws InputError naming `name`, the first pose and how they differ
-// ("vertex count 5124 vs 5120", "face 17 differs"). Returns a warning to print (or "")
-// when colours are present in some poses but not all (the set falls back to pose 0's).
+// Adds `mesh` as the next keyframe. The first pose defines vertex count, faces and texture
+// coordinates; a later pose that differs throws InputError naming `name`, the first pose and
+// how they differ ("vertex count 5124 vs 5120", "face 17 differs", "texture coordinates of
+// vertex 12 (0.25, 0.5) differ from (0.25, 0.75)" beyond 1e-6, "no texture coordinates"). Returns a
+// warning to print (or "") when colours are present in some poses but not all (the set falls back
+// to pose 0's).
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name);
 
 }  // namespace kb

@@ -78,6 +78,7 @@ private:
         j_.key("attributes").begin_object();
         j_.field("POSITION", layout_.position).field("NORMAL", layout_.normal);
         if (layout_.color >= 0) j_.field("COLOR_0", layout_.color);
+        if (layout_.uv >= 0) j_.field("TEXCOORD_0", layout_.uv);
         j_.end_object();
         j_.field("indices", layout_.indices).field("material", 0);
         if (!layout_.targets.empty()) {
@@ -104,17 +105,38 @@ private:
         j_.end_array().end_object();
     }
 
+    bool textured() const {
+        return layout_.uv >= 0 && (layout_.image >= 0 || !layout_.image_uri.empty());
+    }
+
     void material() {
-        // Clay when there are no vertex colours; white so COLOR_0 shows as it is otherwise.
-        double base = layout_.color >= 0 ? 1.0 : 0.8;
+        // Clay when there are neither vertex colours nor a texture; white so COLOR_0 and the
+        // texture show as they are otherwise (glTF multiplies them).
+        double base = layout_.color >= 0 || textured() ? 1.0 : 0.8;
         j_.key("materials").begin_array().begin_object();
         j_.field("name", "keybake");
         j_.key("pbrMetallicRoughness").begin_object();
         j_.key("baseColorFactor").begin_array().number(base).number(base).number(base).number(1);
         j_.end_array();
+        if (textured()) j_.key("baseColorTexture").begin_object().field("index", 0).end_object();
         j_.key("metallicFactor").number(0).key("roughnessFactor").number(0.8);
         j_.end_object();
         j_.field("doubleSided", true);
+        j_.end_object().end_array();
+        if (!textured()) return;
+        // Linear filtering with mipmaps, repeat: what exporters write for a character's map.
+        j_.key("textures").begin_array().begin_object();
+        j_.field("sampler", 0).field("source", 0);
+        j_.end_object().end_array();
+        j_.key("samplers").begin_array().begin_object();
+        j_.field("magFilter", 9729).field("minFilter", 9987);  // LINEAR, LINEAR_MIPMAP_LINEAR
+        j_.field("wrapS", 10497).field("wrapT", 10497);        // REPEAT
+        j_.end_object().end_array();
+        j_.key("images").begin_array().begin_object();
+        if (layout_.image >= 0)
+            j_.field("bufferView", layout_.image).field("mimeType", layout_.image_mime);
+        else
+            j_.field("uri", layout_.image_uri);
         j_.end_object().end_array();
     }
 

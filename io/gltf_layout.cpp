@@ -183,6 +183,10 @@ public:
             plan_compressed_mesh();
         else
             plan_mesh();
+        if (const std::string* image = in_.embedded_image)
+            out_.image = buffers().add_view(image->size(), 0, 0, [image](ViewOut& out) {
+                out.write(image->data(), image->size());
+            });
         plan_animation();
         return std::move(out_);
     }
@@ -200,6 +204,7 @@ private:
         out_.position = add_vec3({poses.positions[0].data(), nullptr, options_.z_up}, true);
         out_.normal = add_vec3({normals[0].data(), nullptr, options_.z_up}, false);
         out_.color = poses.has_colors() ? add_colors() : -1;
+        out_.uv = poses.has_uvs() ? add_uvs() : -1;
         for (size_t k = 1; k < poses.keyframe_count(); ++k) {
             int p = add_vec3({poses.positions[k].data(), poses.positions[0].data(), options_.z_up},
                              true);
@@ -224,6 +229,7 @@ private:
         out_.color = poses.has_colors()
                          ? add_compressed(MeshCompressor::colors(poses.colors[0]), kArrayBuffer)
                          : -1;
+        out_.uv = poses.has_uvs() ? add_uvs() : -1;
         for (size_t k = 1; k < poses.keyframe_count(); ++k) {
             int p = add_compressed(mesh.position_deltas(stored(poses.positions[k], m, z_up).data()),
                                    kArrayBuffer);
@@ -331,6 +337,31 @@ private:
         a.view = buffers().add_view(
             4 * size * a.count, kArrayBuffer, int(4 * size),
             [&colors, type = a.component](ViewOut& out) { write_colors(out, colors, type); });
+        return buffers().add_accessor(std::move(a));
+    }
+
+    // Pose 0's texture coordinates as float (u, 1 - v): glTF's origin is the top left, the
+    // files' the bottom left. Kept float under --compress too (meshopt-encoded, not
+    // quantized: docs/appearance.md says why).
+    int add_uvs() {
+        const std::vector<float>& uvs = in_.poses.uvs;
+        auto flipped = std::make_shared<std::vector<float>>(uvs.size());
+        for (size_t i = 0; i < uvs.size(); i += 2) {
+            (*flipped)[i] = uvs[i];
+            (*flipped)[i + 1] = 1.0f - uvs[i + 1];
+        }
+        Accessor a;
+        a.count = vertex_count();
+        a.type = "VEC2";
+        if (options_.compress) {
+            a.view = buffers().add_meshopt_view(
+                meshopt_encode(flipped->data(), a.count, 8, MeshoptMode::attributes), kArrayBuffer,
+                8);
+        } else {
+            a.view = buffers().add_view(
+                4 * flipped->size(), kArrayBuffer, 8,
+                [flipped](ViewOut& out) { out.write(flipped->data(), 4 * flipped->size()); });
+        }
         return buffers().add_accessor(std::move(a));
     }
 

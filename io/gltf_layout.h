@@ -27,6 +27,9 @@ struct LayoutInput {
     const std::optional<WeightPolynomials>& curves;  // set: exact CUBICSPLINE keys
     const std::vector<double>& times;                // baked frame times
     std::vector<float> weights;                      // w_1 ... w_p-1 per frame (sampled)
+    // The base colour texture to store in buffer 0 (a .glb), or null (none, or a .gltf,
+    // which references it beside the file).
+    const std::string* embedded_image = nullptr;
 };
 
 // The planned document: its buffers and which accessor is what.
@@ -34,6 +37,11 @@ struct Layout {
     Buffers buffers;
     std::optional<PositionGrid> grid;  // --compress: the node's transform
     int position = -1, normal = -1, color = -1, indices = -1;
+    int uv = -1;     // TEXCOORD_0: pose 0's texture coordinates, v flipped (glTF's origin)
+    int image = -1;  // the buffer view of the embedded texture, or -1
+    // The base colour texture, set by the writer: its MIME type (embedded) or the URI of the
+    // file beside a .gltf; both empty for none.
+    std::string image_mime, image_uri;
     std::vector<std::pair<int, int>> targets;  // POSITION, NORMAL per morph target
     int input = -1, output = -1;               // the sampler's; -1: no animation
     const char* interpolation = "LINEAR";

@@ -6,7 +6,9 @@
 //   io/gltf_glb       the .glb container; a .gltf is written here, with its .bin beside it
 #include "io/gltf_writer.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -18,12 +20,21 @@
 #include "io/atomic_file.h"
 #include "io/gltf_document.h"
 #include "io/gltf_glb.h"
+#include "io/gltf_json.h"
 #include "io/gltf_layout.h"
+#include "io/texture_file.h"
 
 namespace kb {
 
 std::string gltf_buffer_path(const std::string& gltf_path) {
     return std::filesystem::path(gltf_path).replace_extension(".bin").string();
+}
+
+std::string gltf_texture_path(const std::string& gltf_path, const std::string& mime) {
+    std::filesystem::path p(gltf_path);
+    return (p.parent_path() /
+            (p.stem().string() + "_basecolor" + (mime == "image/jpeg" ? ".jpg" : ".png")))
+        .string();
 }
 
 namespace {
@@ -61,14 +72,34 @@ public:
     }
 
     void finish() override {
-        const gltf::Layout layout = gltf::plan_layout(
-            {path_, *poses_, triangles_, normals_, curves_, times_, std::move(weights_)}, options_);
+        // The base colour texture, when the poses have UVs and name one (checked by the
+        // command already; a file that changed since is a note, and the bake goes on).
+        std::optional<TextureFile> texture;
+        if (poses_->has_uvs() && !poses_->texture.empty()) {
+            std::string problem;
+            texture = read_texture_file(poses_->texture, problem);
+            if (!texture) note(problem + ": written without the texture");
+        }
+        gltf::Layout layout = gltf::plan_layout(
+            {path_, *poses_, triangles_, normals_, curves_, times_, std::move(weights_),
+             texture && options_.binary ? &texture->bytes : nullptr},
+            options_);
+        std::string image_path;
+        if (texture) {
+            layout.image_mime = texture->mime;
+            if (!options_.binary) {
+                image_path = gltf_texture_path(path_, texture->mime);
+                layout.image_uri =
+                    uri_escape(std::filesystem::path(image_path).filename().string());
+            }
+        }
         std::string json = gltf_document(layout, *poses_, path_, options_);
         if (options_.binary) {
             gltf::write_glb(path_, std::move(json), layout.buffers);
             outputs_ = {path_};
         } else {
-            write_gltf_and_bin(json, layout.buffers);
+            write_gltf_and_bin(json, layout.buffers, image_path,
+                               texture ? &texture->bytes : nullptr);
         }
     }
 
@@ -151,16 +182,25 @@ private:
             }
     }
 
-    // A .gltf: the JSON, and buffer 0 in the .bin beside it.
-    void write_gltf_and_bin(const std::string& json, const gltf::Buffers& buffers) {
+    // A .gltf: the JSON, buffer 0 in the .bin beside it and the texture (when there is one)
+    // beside it too, each complete or not at all.
+    void write_gltf_and_bin(const std::string& json, const gltf::Buffers& buffers,
+                            const std::string& image_path, const std::string* image) {
         const std::string bin_path = gltf_buffer_path(path_);
         AtomicFile bin(bin_path);
         buffers.write(bin);
+        std::optional<AtomicFile> texture;
+        if (image) {
+            texture.emplace(image_path);
+            texture->write(*image);
+        }
         AtomicFile file(path_);
         file.write(json);
         bin.commit();
+        if (texture) texture->commit();
         file.commit();
         outputs_ = {path_, bin_path};
+        if (texture) outputs_.insert(outputs_.begin() + 1, image_path);
     }
 
     std::string path_;

@@ -46,4 +46,8 @@ std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfO
 // The binary buffer written beside a .gltf: "out/anim.gltf" -> "out/anim.bin".
 std::string gltf_buffer_path(const std::string& gltf_path);
 
+// The base colour texture written beside a .gltf: "out/anim.gltf" -> "out/anim_basecolor.png"
+// (".jpg" for image/jpeg).
+std::string gltf_texture_path(const std::string& gltf_path, const std::string& mime);
+
 }  // namespace kb

@@ -289,6 +289,12 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
             // A pose of no vertices would bake into empty (and, for glTF, invalid) files.
             if (start + i == 0 && meshes[i].vertex_count() == 0)
                 throw InputError(paths[0] + ": no vertices (nothing to bake)");
+            // The texture pose 0 names is relative to its file (as MeshLab and Blender write it).
+            if (start + i == 0 && !meshes[i].texture.empty()) {
+                std::filesystem::path t(meshes[i].texture);
+                if (t.is_relative()) t = std::filesystem::path(paths[0]).parent_path() / t;
+                meshes[i].texture = t.lexically_normal().string();
+            }
             std::string w = add_pose(set, std::move(meshes[i]), paths[start + i]);
             meshes[i] = Mesh();
             if (!w.empty()) warnings.push_back(std::move(w));

@@ -57,11 +57,29 @@ size_t max_face_size(const PoseSet& poses) {
     return n;
 }
 
+// The texture as a file in `dir` names it: relative ("../tex/skin.png", '/' separated), or
+// absolute when no relative path leads there.
+std::string texture_reference(const std::string& texture, const std::string& dir) {
+    std::error_code ec;
+    std::filesystem::path abs = std::filesystem::absolute(texture, ec);
+    std::filesystem::path base = std::filesystem::absolute(dir.empty() ? "." : dir, ec);
+    std::filesystem::path rel = abs.lexically_normal().lexically_relative(base.lexically_normal());
+    return (rel.empty() ? abs : rel).generic_string();
+}
+
 // Encodes one mesh in one format. The face block, identical in every frame, is built once.
+// Texture coordinates (static, like the faces) are written when the poses have them: PLY
+// "s t" (with "comment TextureFile" naming `texture`), OFF's ST prefix, OBJ "vt" with
+// "f v/vt" corners (and "mtllib" of `mtl` when it is set).
 class MeshEncoder {
 public:
-    MeshEncoder(const PoseSet& poses, MeshFormat format, bool ascii)
-        : poses_(poses), format_(format), ascii_(ascii || format != MeshFormat::ply) {
+    MeshEncoder(const PoseSet& poses, MeshFormat format, bool ascii, std::string texture = {},
+                std::string mtl = {})
+        : poses_(poses),
+          format_(format),
+          ascii_(ascii || format != MeshFormat::ply),
+          texture_(std::move(texture)),
+          mtl_(std::move(mtl)) {
         build_face_block();
     }
 
@@ -73,7 +91,7 @@ public:
                 text_ = ply_header(colors != nullptr);
                 break;
             case MeshFormat::off:
-                text_ = colors ? "COFF\n" : "OFF\n";
+                text_ = std::string(poses_.has_uvs() ? "ST" : "") + (colors ? "COFF\n" : "OFF\n");
                 append_uint(text_, m);
                 text_ += ' ';
                 append_uint(text_, poses_.face_count());
@@ -81,6 +99,7 @@ public:
                 break;
             case MeshFormat::obj:
                 text_ = "# keybake frame\n";
+                if (!mtl_.empty()) text_ += "mtllib " + mtl_ + "\n";
                 break;
         }
         if (!ascii_) {
@@ -94,16 +113,27 @@ public:
                     if (c) text_ += ' ';
                     append_float(text_, positions[3 * v + c]);
                 }
+                if (format_ == MeshFormat::ply) append_uv(v);  // x y z s t [rgba]
                 if (colors) append_color(v, colors);
+                if (format_ == MeshFormat::off) append_uv(v);  // Geomview: x y z [rgba] s t
                 text_ += '\n';
                 if (text_.size() > (size_t(1) << 20)) file.write(text_), text_.clear();
             }
             file.write(text_);
         }
+        if (format_ == MeshFormat::obj) file.write(obj_uvs_);
         file.write(faces_);
     }
 
 private:
+    void append_uv(size_t v) {
+        if (!poses_.has_uvs()) return;
+        for (int c = 0; c < 2; ++c) {
+            text_ += ' ';
+            append_float(text_, poses_.uvs[2 * v + c]);
+        }
+    }
+
     void append_color(size_t v, const float* colors) {
         for (int c = 0; c < (format_ == MeshFormat::obj ? 3 : 4); ++c) {
             text_ += ' ';
@@ -117,9 +147,12 @@ private:
     std::string ply_header(bool colors) const {
         std::string h = "ply\nformat ";
         h += ascii_ ? "ascii" : "binary_little_endian";
-        h += " 1.0\ncomment written by keybake " KEYBAKE_VERSION "\nelement vertex ";
+        h += " 1.0\ncomment written by keybake " KEYBAKE_VERSION "\n";
+        if (poses_.has_uvs() && !texture_.empty()) h += "comment TextureFile " + texture_ + "\n";
+        h += "element vertex ";
         append_uint(h, poses_.vertex_count());
         h += "\nproperty float x\nproperty float y\nproperty float z\n";
+        if (poses_.has_uvs()) h += "property float s\nproperty float t\n";
         if (colors)
             h += "property uchar red\nproperty uchar green\nproperty uchar blue\n"
                  "property uchar alpha\n";
@@ -132,19 +165,24 @@ private:
 
     void write_binary_vertices(AtomicFile& file, const float* positions, const float* colors) {
         const size_t m = poses_.vertex_count();
-        if (!colors) {
+        const bool uvs = poses_.has_uvs();
+        if (!colors && !uvs) {
             file.write(positions, m * 12);  // float xyz as they are in memory
             return;
         }
+        const size_t record = 12 + (uvs ? 8 : 0) + (colors ? 4 : 0);  // xyz [st] [rgba]
         constexpr size_t kSlice = 1 << 16;
         std::string& buf = text_;
         for (size_t v0 = 0; v0 < m; v0 += kSlice) {
             size_t v1 = std::min(m, v0 + kSlice);
-            buf.resize((v1 - v0) * 16);
+            buf.resize((v1 - v0) * record);
             char* p = buf.data();
-            for (size_t v = v0; v < v1; ++v, p += 16) {
+            for (size_t v = v0; v < v1; ++v, p += record) {
                 std::memcpy(p, positions + 3 * v, 12);
-                for (int c = 0; c < 4; ++c) p[12 + c] = char(to_byte(colors[4 * v + c]));
+                if (uvs) std::memcpy(p + 12, poses_.uvs.data() + 2 * v, 8);
+                if (colors)
+                    for (int c = 0; c < 4; ++c)
+                        p[record - 4 + c] = char(to_byte(colors[4 * v + c]));
             }
             file.write(buf);
         }
@@ -170,19 +208,37 @@ private:
             } else {
                 append_uint(faces_, b - a);
             }
+            const bool corners = format_ == MeshFormat::obj && poses_.has_uvs();
             for (uint32_t i = a; i < b; ++i) {
                 faces_ += ' ';
-                append_uint(faces_, poses_.face_indices[i] + (format_ == MeshFormat::obj ? 1 : 0));
+                uint32_t v = poses_.face_indices[i] + (format_ == MeshFormat::obj ? 1 : 0);
+                append_uint(faces_, v);
+                if (corners) {  // f v/vt: the UVs are per vertex, so vt index = v index
+                    faces_ += '/';
+                    append_uint(faces_, v);
+                }
             }
             faces_ += '\n';
+        }
+        if (format_ == MeshFormat::obj && poses_.has_uvs()) {
+            for (size_t v = 0; v < poses_.vertex_count(); ++v) {
+                obj_uvs_ += "vt ";
+                append_float(obj_uvs_, poses_.uvs[2 * v]);
+                obj_uvs_ += ' ';
+                append_float(obj_uvs_, poses_.uvs[2 * v + 1]);
+                obj_uvs_ += '\n';
+            }
+            if (!mtl_.empty()) obj_uvs_ += "usemtl keybake\n";
         }
     }
 
     const PoseSet& poses_;
     MeshFormat format_;
     bool ascii_;
+    std::string texture_, mtl_;  // as the written files name them
     bool big_faces_ = false;
     std::string faces_;
+    std::string obj_uvs_;  // OBJ: the vt lines (and usemtl), static like the faces
     std::string text_;
 };
 
@@ -257,7 +313,15 @@ public:
         : pattern_(std::move(pattern)), path_(std::move(path)), format_(format), ascii_(ascii) {}
 
     void begin(const BakeContext& context) override {
-        encoder_ = std::make_unique<MeshEncoder>(context.poses, format_, ascii_);
+        const PoseSet& poses = context.poses;
+        const std::string first = pattern_ ? pattern_->format(context.range.first) : path_;
+        const std::string dir = std::filesystem::path(first).parent_path().string();
+        std::string texture, mtl;
+        if (poses.has_uvs() && !poses.texture.empty()) {
+            texture = texture_reference(poses.texture, dir);
+            if (format_ == MeshFormat::obj) mtl = write_mtl(dir, texture);
+        }
+        encoder_ = std::make_unique<MeshEncoder>(poses, format_, ascii_, texture, mtl);
         committer_ = std::make_unique<Committer>();
     }
 
@@ -305,6 +369,24 @@ public:
 private:
     static constexpr size_t kInFlight = Committer::kThreads;
 
+    // OBJ frames with a texture: one MTL for the sequence, beside the frames, named after
+    // the pattern's file name without its frame field ("frames/frame_%04d.obj" ->
+    // "frames/frame.mtl"). Returns its name as the frames reference it.
+    std::string write_mtl(const std::string& dir, const std::string& texture) {
+        std::string stem = pattern_ ? std::filesystem::path(pattern_->prefix).filename().string()
+                                    : std::filesystem::path(path_).stem().string();
+        while (!stem.empty() && (stem.back() == '_' || stem.back() == '.' || stem.back() == '-'))
+            stem.pop_back();
+        if (stem.empty()) stem = "material";
+        const std::string name = stem + ".mtl";
+        AtomicFile mtl((std::filesystem::path(dir) / name).string());
+        mtl.write("# keybake: the material of the OBJ frames\nnewmtl keybake\nKd 1 1 1\nmap_Kd " +
+                  texture + "\n");
+        mtl.commit();
+        outputs_.push_back(mtl.path());
+        return name;
+    }
+
     struct Commit {
         std::unique_ptr<AtomicFile> file;
         std::shared_future<void> done;
@@ -348,7 +430,11 @@ public:
     void begin(const BakeContext& context) override {
         const PoseSet& poses = context.poses;
         rest_ = std::make_unique<AtomicFile>(pc2_rest_mesh_path(path_));
-        MeshEncoder(poses, MeshFormat::ply, false)
+        std::string texture;  // the rest mesh keeps the UVs and names the texture
+        if (poses.has_uvs() && !poses.texture.empty())
+            texture = texture_reference(
+                poses.texture, std::filesystem::path(rest_->path()).parent_path().string());
+        MeshEncoder(poses, MeshFormat::ply, false, texture)
             .write(*rest_, poses.positions[0].data(),
                    poses.has_colors() ? poses.colors[0].data() : nullptr);
         cache_ = std::make_unique<AtomicFile>(path_);

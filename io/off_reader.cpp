@@ -89,6 +89,7 @@ struct AsciiOff {
         Mesh m;
         m.positions.resize(size_t(3 * vcount));
         if (lay.colors) m.colors.resize(size_t(4 * vcount));
+        if (lay.texcoords) m.uvs.resize(size_t(2 * vcount));
         float color_max = 0.0f;
         const unsigned base = 3 + (lay.normals ? 3 : 0);
         const unsigned extra = lay.texcoords ? 2 : 0;
@@ -133,6 +134,13 @@ struct AsciiOff {
                     color_max = std::max(color_max, col[k]);
                 }
                 if (nc == 3) col[3] = NAN;
+            }
+            for (unsigned k = 0; k < extra; ++k) {  // s t, the last two values (STOFF)
+                double v = vals[n - extra + k];
+                if (!std::isfinite(v) || std::fabs(v) > FLT_MAX)
+                    fail("vertex", i,
+                         "texture coordinate " + std::to_string(v) + " is not a finite float");
+                m.uvs[2 * i + k] = float(v);
             }
         }
         if (lay.colors) finish_colors(m, color_max);
@@ -237,18 +245,22 @@ struct BinaryOff {
         Mesh m;
         m.positions.resize(size_t(3 * vcount));
         if (lay.colors) m.colors.resize(size_t(4 * vcount));
+        if (lay.texcoords) m.uvs.resize(size_t(2 * vcount));
         for (uint64_t i = 0; i < vcount; ++i) {
             need("vertex", i, 4 * vfloats);
             for (unsigned k = 0; k < vfloats; ++k) {
                 float v = float_at(pos + 4 * k);
-                bool used = k < 3 || (lay.colors && k >= (lay.normals ? 6u : 3u) &&
-                                      k < (lay.normals ? 10u : 7u));
+                bool uv = lay.texcoords && k >= vfloats - 2;  // s t come last
+                bool used =
+                    k < 3 || uv ||
+                    (lay.colors && k >= (lay.normals ? 6u : 3u) && k < (lay.normals ? 10u : 7u));
                 if (used && !std::isfinite(v)) {
                     mark = pos + 4 * k;
                     fail("vertex " + str(i) + ": value " + std::to_string(k) +
                          " is not a finite number");
                 }
                 if (k < 3) m.positions[3 * i + k] = v;
+                if (uv) m.uvs[2 * i + (k - (vfloats - 2))] = v;
             }
             if (lay.colors) {
                 size_t c0 = pos + 4 * (lay.normals ? 6 : 3);

@@ -59,7 +59,7 @@ bool parse_type(std::string_view s, Type& t) {
 }
 
 // What a property means to keybake; everything else is read and dropped.
-enum class Role : uint8_t { skip, x, y, z, red, green, blue, alpha, indices };
+enum class Role : uint8_t { skip, x, y, z, red, green, blue, alpha, u, v, indices };
 
 struct Property {
     std::string name;
@@ -84,6 +84,8 @@ struct Header {
     int vertex = -1;  // index into elements, or -1
     int face = -1;
     bool colors = false;
+    bool uvs = false;
+    std::string texture;   // comment TextureFile NAME (the first one)
     size_t body = 0;       // byte offset of the first body byte
     size_t body_line = 1;  // line number of that byte (ascii)
 };
@@ -123,6 +125,10 @@ Role vertex_role(std::string_view n) {
     if (n == "green" || n == "diffuse_green") return Role::green;
     if (n == "blue" || n == "diffuse_blue") return Role::blue;
     if (n == "alpha" || n == "diffuse_alpha") return Role::alpha;
+    // Texture coordinates in every spelling exporters write: Blender "s t", MeshLab and
+    // others "u v", "texture_u texture_v", "texture_s texture_t".
+    if (n == "s" || n == "u" || n == "texture_u" || n == "texture_s") return Role::u;
+    if (n == "t" || n == "v" || n == "texture_v" || n == "texture_t") return Role::v;
     return Role::skip;
 }
 
@@ -132,7 +138,7 @@ template <typename Fail>
 void assign_roles(Header& h, Fail fail) {
     if (h.vertex >= 0) {
         Element& e = h.elements[size_t(h.vertex)];
-        bool seen[8] = {};
+        bool seen[size_t(Role::indices)] = {};
         for (Property& p : e.props) {
             Role r = vertex_role(p.name);
             if (r == Role::skip) continue;
@@ -142,7 +148,7 @@ void assign_roles(Header& h, Fail fail) {
                                      " is a list, keybake needs a scalar");
                 continue;  // a colour list is nothing we know: skip it
             }
-            if (seen[size_t(r)]) continue;  // "red" and "diffuse_red": the first one wins
+            if (seen[size_t(r)]) continue;  // "red" and "diffuse_red", "s" and "u": the first wins
             seen[size_t(r)] = true;
             p.role = r;
         }
@@ -154,6 +160,10 @@ void assign_roles(Header& h, Fail fail) {
         if (!h.colors)
             for (Property& p : e.props)
                 if (p.role >= Role::red && p.role <= Role::alpha) p.role = Role::skip;
+        h.uvs = seen[size_t(Role::u)] && seen[size_t(Role::v)];
+        if (!h.uvs)
+            for (Property& p : e.props)
+                if (p.role == Role::u || p.role == Role::v) p.role = Role::skip;
     }
     if (h.face >= 0) {
         Element& e = h.elements[size_t(h.face)];
@@ -212,6 +222,14 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
         }
         std::vector<std::string_view> t = split(text);
         std::string_view kw = t.empty() ? std::string_view() : t[0];
+        if (kw == "comment" && t.size() > 2 && t[1] == "TextureFile" && h.texture.empty()) {
+            // The rest of the line, spaces included (MeshLab, Blender: a file name).
+            size_t at = text.find("TextureFile") + std::string_view("TextureFile").size();
+            std::string_view rest = text.substr(at);
+            while (!rest.empty() && scan::is_blank(rest.front())) rest.remove_prefix(1);
+            h.texture = std::string(rest);
+            continue;
+        }
         if (kw == "comment" || kw == "obj_info") continue;
         if (kw == "format") {
             if (have_format) fail(line, "a second format line");
@@ -463,6 +481,7 @@ void read_vertices(const Header& h, Src& src, Mesh& m) {
         src.begin_record();
         float* pos = m.positions.data() + 3 * i;
         float* col = h.colors ? m.colors.data() + 4 * i : nullptr;
+        float* uv = h.uvs ? m.uvs.data() + 2 * i : nullptr;
         for (const Property& p : e.props) {
             if (p.role == Role::skip) {
                 src.skip(p);
@@ -475,6 +494,11 @@ void read_vertices(const Header& h, Src& src, Mesh& m) {
                     src.fail("coordinate " + p.name + " = " + std::to_string(v) +
                              " does not fit float");
                 pos[k] = float(v);
+            } else if (p.role == Role::u || p.role == Role::v) {
+                if (!std::isfinite(v) || std::fabs(v) > FLT_MAX)
+                    src.fail("texture coordinate " + p.name + " = " + std::to_string(v) +
+                             " is not a finite float");
+                uv[p.role == Role::u ? 0 : 1] = float(v);
             } else {
                 if (is_integer(p.type)) v /= double(type_max(p.type));
                 col[k - 3] = float(std::fmin(1.0, std::fmax(0.0, v)));
@@ -554,6 +578,8 @@ Mesh parse_ply(const char* data, size_t size, const std::string& name) {
     uint64_t fcount = h.face >= 0 ? h.elements[size_t(h.face)].count : 0;
     m.positions.resize(size_t(3 * vcount));
     if (h.colors) m.colors.assign(size_t(4 * vcount), 1.0f);
+    if (h.uvs) m.uvs.resize(size_t(2 * vcount));
+    m.texture = h.texture;
     if (fcount > 0) {
         m.face_offsets.reserve(size_t(fcount + 1));
         m.face_offsets.push_back(0);

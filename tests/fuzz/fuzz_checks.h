@@ -32,6 +32,11 @@ inline std::string check_mesh(const Mesh& m) {
         for (float c : m.colors)
             if (!(c >= 0.0f && c <= 1.0f)) return "a colour is outside [0,1]";
     }
+    if (!m.uvs.empty()) {
+        if (m.uvs.size() != 2 * v) return "texture coordinates are not #V by 2";
+        for (float t : m.uvs)
+            if (!std::isfinite(t)) return "a texture coordinate is not finite";
+    }
     if (m.face_offsets.empty()) {
         if (!m.face_indices.empty()) return "face indices without face offsets";
         return {};

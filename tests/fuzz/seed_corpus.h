@@ -247,7 +247,7 @@ inline std::vector<Seed> ply_seeds() {
             f.diffuse_names = true;
             add(fmt + "_color_diffuse", f);
         }
-        for (const char* tc : {"s t", "u v", "texture_u texture_v"}) {
+        for (const char* tc : {"s t", "u v", "texture_u texture_v", "texture_s texture_t"}) {
             PlyForm f = base;
             f.normals = true;
             f.texcoord = tc;
@@ -327,6 +327,9 @@ inline std::vector<Seed> ply_seeds() {
     auto bad = [&](const std::string& name, const std::string& bytes) {
         seeds.push_back({name + ".ply", bytes, false});
     };
+    bad("bad_uv_not_finite",
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+        "property float z\nproperty float u\nproperty float v\nend_header\n0 0 0 inf 0\n");
     bad("bad_property_before_element", "ply\nformat ascii 1.0\nproperty float x\nend_header\n");
     bad("bad_no_end_header", "ply\nformat ascii 1.0\n");
     bad("bad_huge_count", "ply\nformat ascii 1.0\nelement vertex 4000000000\nend_header\n");

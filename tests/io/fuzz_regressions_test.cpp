@@ -90,6 +90,16 @@ TEST(FuzzSeeds, EveryPlyHeaderFormLoadsAndEveryBadOneIsRefused) {
     auto seeds = fuzz::ply_seeds();
     EXPECT_GT(seeds.size(), 100u);
     expect_seeds(seeds, fuzz::check_ply, parse_ply);
+    // Texture coordinates, where declared, are read (docs/appearance.md).
+    size_t textured = 0;
+    for (const fuzz::Seed& s : seeds) {
+        if (s.name.find("_tex_") == std::string::npos) continue;
+        Mesh m = parse_ply(s.bytes.data(), s.bytes.size(), s.name);
+        ASSERT_EQ(m.uvs.size(), 2 * m.vertex_count()) << s.name;
+        EXPECT_EQ(m.uvs[2 * 3], 0.75f) << s.name;
+        textured += 1;
+    }
+    EXPECT_EQ(textured, 12u);
     // Colours, where declared, are read.
     for (const fuzz::Seed& s : seeds) {
         if (s.name.find("_color_") == std::string::npos) continue;

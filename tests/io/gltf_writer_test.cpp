@@ -678,6 +678,69 @@ TEST(GltfWriter, DenseSizeIsCloseToThePayload) {
     EXPECT_LE(fs::file_size(dir + "/auto.glb"), size);
 }
 
+// The grid with texture coordinates u = x, v = y and a generated PNG as its texture.
+PoseSet textured_grid(const std::string& dir, std::string& png) {
+    PoseSet poses = grid_poses(3, 8);
+    const size_t m = poses.vertex_count();
+    poses.uvs.resize(2 * m);
+    for (size_t v = 0; v < m; ++v) {
+        poses.uvs[2 * v] = poses.positions[0][3 * v];
+        poses.uvs[2 * v + 1] = poses.positions[0][3 * v + 1];
+    }
+    png = test::write_test_png(dir + "/skin.png", 2, 2, {255, 0, 0, 0, 255, 0, 0, 0, 255, 9, 9, 9});
+    poses.texture = dir + "/skin.png";
+    return poses;
+}
+
+TEST(GltfWriter, TextureCoordinatesAndTheTextureSurvive) {
+    std::string dir = test::scratch_dir("gltf_textured");
+    std::string png;
+    PoseSet poses = textured_grid(dir, png);
+    for (bool binary : {true, false}) {
+        GltfOptions o;
+        o.binary = binary;
+        const std::string path = dir + (binary ? "/t.glb" : "/t.gltf");
+        Baked b = bake_gltf(poses, Scheme::bezier2, path, o);
+        tinygltf::Model model = load(path);
+        const auto& prim = model.meshes.at(0).primitives.at(0);
+        ASSERT_EQ(prim.attributes.count("TEXCOORD_0"), 1u);
+        std::vector<double> uv = read(model, prim.attributes.at("TEXCOORD_0"));
+        ASSERT_EQ(uv.size(), poses.uvs.size());
+        for (size_t i = 0; i < uv.size(); i += 2) {  // v flipped: glTF's origin is the top left
+            EXPECT_EQ(uv[i], poses.uvs[i]);
+            EXPECT_EQ(uv[i + 1], double(1.0f - poses.uvs[i + 1]));
+        }
+        for (const auto& target : prim.targets) EXPECT_EQ(target.count("TEXCOORD_0"), 0u);
+        ASSERT_EQ(model.materials.size(), 1u);
+        EXPECT_EQ(model.materials[0].pbrMetallicRoughness.baseColorTexture.index, 0);
+        ASSERT_EQ(model.textures.size(), 1u);
+        ASSERT_EQ(model.samplers.size(), 1u);
+        EXPECT_EQ(model.samplers[0].minFilter, 9987);
+        EXPECT_EQ(model.samplers[0].wrapS, 10497);
+        ASSERT_EQ(model.images.size(), 1u);
+        if (binary) {  // embedded byte for byte in the binary chunk
+            const auto& view = model.bufferViews.at(size_t(model.images[0].bufferView));
+            const auto& data = model.buffers.at(0).data;
+            EXPECT_EQ(std::string(data.begin() + long(view.byteOffset),
+                                  data.begin() + long(view.byteOffset + view.byteLength)),
+                      png);
+            EXPECT_EQ(model.images[0].mimeType, "image/png");
+            EXPECT_EQ(b.outputs, std::vector<std::string>{path});
+        } else {  // beside the .gltf, referenced by a relative URI
+            EXPECT_EQ(model.images[0].uri, "t_basecolor.png");
+            EXPECT_EQ(test::read_file(dir + "/t_basecolor.png"), png);
+            EXPECT_EQ(b.outputs,
+                      (std::vector<std::string>{path, dir + "/t_basecolor.png", dir + "/t.bin"}));
+        }
+    }
+    // A texture that vanished since it was checked: a note, the file without it.
+    poses.texture = dir + "/gone.png";
+    Baked b = bake_gltf(poses, Scheme::bezier2, dir + "/gone.glb", {});
+    ASSERT_EQ(b.notes.size(), 1u);
+    EXPECT_NE(b.notes[0].find("gone.png"), std::string::npos) << b.notes[0];
+    EXPECT_TRUE(load(dir + "/gone.glb").images.empty());
+}
+
 TEST(GltfWriter, PassesTheKhronosValidator) {
     const char* script = std::getenv("KEYBAKE_GLTF_VALIDATOR");
     if (!script || !*script)
@@ -714,6 +777,13 @@ TEST(GltfWriter, PassesTheKhronosValidator) {
     add(tiny, Scheme::linear, "tiny_sparse.glb", sparse_on);
     add(big, Scheme::linear, "big.glb", {});
     add(figure, Scheme::bezier2, "one_frame.glb", {}, {3, 4});
+    std::string png;
+    PoseSet textured = textured_grid(dir, png);
+    GltfOptions compress;
+    compress.compress = true;
+    add(textured, Scheme::bezier2, "textured.glb", {});
+    add(textured, Scheme::bezier2, "textured.gltf", {});
+    add(textured, Scheme::bezier2, "textured_compressed.glb", compress);
     add(figure, Scheme::bspline, "one_frame_exact.glb", exact, {3, 4});
     Validation v = validate(files);
     EXPECT_EQ(v.code, 0) << v.report;

@@ -108,6 +108,44 @@ TEST(FrameMeshes, WithoutAFrameFieldOneFrameGoesToTheOneFile) {
     EXPECT_THROW(run_sink(set, *two, {0, 2}), InputError);
 }
 
+// Texture coordinates survive per-frame files: PLY "s t" + "comment TextureFile" (relative to
+// the frame), OFF's ST prefix, OBJ vt + f v/vt + one MTL naming the texture; the PC2 rest mesh.
+TEST(FrameMeshes, TextureCoordinatesAndTheTextureSurvive) {
+    std::string dir = test::scratch_dir("writers_uvs");
+    PoseSet set = quad_poses(true);
+    set.uvs = {0, 0, 1, 0, 1, 1, 0, 1, 0.5f, 0.25f};
+    set.texture = dir + "/tex/skin.png";
+    for (const char* ext : {".ply", ".off"})
+        for (bool ascii : {false, true}) {
+            auto sink = make_frame_mesh_writer(parse_frame_pattern(dir + "/f/f_%d" + ext), "",
+                                               *mesh_format_for(std::string("f") + ext), ascii);
+            run_sink(set, *sink, {2, 3});
+            Mesh back = read_mesh(dir + "/f/f_2" + ext);
+            EXPECT_EQ(back.uvs, set.uvs) << ext << ascii;
+            EXPECT_EQ(back.positions.size(), 15u);
+            if (std::string(ext) == ".ply") EXPECT_EQ(back.texture, "../tex/skin.png");
+            EXPECT_TRUE(back.has_colors()) << ext;
+        }
+    auto obj = make_frame_mesh_writer(parse_frame_pattern(dir + "/o/frame_%02d.obj"), "",
+                                      MeshFormat::obj, false);
+    auto outputs = run_sink(set, *obj, {0, 2});
+    EXPECT_EQ(outputs, (std::vector<std::string>{dir + "/o/frame.mtl", dir + "/o/frame_00.obj",
+                                                 dir + "/o/frame_01.obj"}));
+    EXPECT_EQ(test::read_file(dir + "/o/frame.mtl"),
+              "# keybake: the material of the OBJ frames\nnewmtl keybake\nKd 1 1 1\nmap_Kd "
+              "../tex/skin.png\n");
+    std::string text = test::read_file(dir + "/o/frame_01.obj");
+    EXPECT_NE(text.find("mtllib frame.mtl\n"), std::string::npos);
+    EXPECT_NE(text.find("vt 0.5 0.25\nusemtl keybake\nf 1/1 2/2 3/3 4/4\nf 2/2 1/1 5/5\n"),
+              std::string::npos)
+        << text;
+    auto pc2 = make_pc2_writer(dir + "/p/anim.pc2");
+    run_sink(set, *pc2, {0, 2});
+    Mesh rest = read_mesh(dir + "/p/anim.ply");
+    EXPECT_EQ(rest.uvs, set.uvs);
+    EXPECT_EQ(rest.texture, "../tex/skin.png");
+}
+
 TEST(Pc2, HeaderAndFramesMatchTheBlend) {
     std::string dir = test::scratch_dir("pc2");
     PoseSet set = quad_poses(false);

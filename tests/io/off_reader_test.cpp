@@ -103,7 +103,7 @@ TEST(OffReader, CoffFloatColoursClamped) {
     EXPECT_EQ(m.face_count(), 0u);
 }
 
-TEST(OffReader, NormalsAndTextureCoordinatesAreSkipped) {
+TEST(OffReader, NormalsAreSkippedTextureCoordinatesKept) {
     const std::string faces = "3 0 1 2\n4 0 2 3 4\n";
     std::string noff = "NOFF\n5 2 0\n", cnoff = "CNOFF\n5 2 0\n", ncoff = "NCOFF\n5 2 0\n",
                 stoff = "STOFF\n5 2 0\n", stcnoff = "STCNOFF\n5 2 0\n";
@@ -129,6 +129,16 @@ TEST(OffReader, NormalsAndTextureCoordinatesAreSkipped) {
     Mesh st = parse(stoff + faces);
     expect_square(st);
     EXPECT_FALSE(st.has_colors());
+    // STOFF / STCNOFF: s t are the vertex's last two values (Geomview's order).
+    for (const std::string& s : {stoff, stcnoff}) {
+        Mesh m = parse(s + faces);
+        ASSERT_EQ(m.uvs.size(), 10u);
+        EXPECT_EQ(m.uvs[0], 0.5f);
+        EXPECT_EQ(m.uvs[9], 0.25f);
+    }
+    EXPECT_FALSE(parse(noff + faces).has_uvs());
+    std::string nan_uv = "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 nan 0\n0 1 0 0 1\n3 0 1 2\n";
+    EXPECT_NE(error_of(nan_uv).find("vertex 1"), std::string::npos) << error_of(nan_uv);
 }
 
 TEST(OffReader, KeepsPolygonsAndRepeatedIndices) {

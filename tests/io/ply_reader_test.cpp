@@ -203,6 +203,48 @@ TEST(PlyReader, BlenderLayoutWithUcharColours) {
     }
 }
 
+// Texture coordinates in every spelling exporters write, any numeric type, every format;
+// the texture named by "comment TextureFile" (spaces in the name kept).
+TEST(PlyReader, TextureCoordinatesInEverySpellingAndTheTextureFile) {
+    const char* spellings[][2] = {
+        {"s", "t"}, {"u", "v"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
+    for (Fmt fmt : {Fmt::ascii, Fmt::le, Fmt::be})
+        for (auto& names : spellings)
+            for (const char* type : {"float", "double"}) {
+                Ply p(fmt);
+                p.h("comment TextureFile skin map.png").h("element vertex 3");
+                p.h("property float x").h("property float y").h("property float z");
+                p.h(std::string("property ") + type + " " + names[0]);
+                p.h(std::string("property ") + type + " " + names[1]);
+                p.h("element face 1").h("property list uchar int vertex_indices");
+                for (int i = 0; i < 3; ++i)
+                    p.v("float", i)
+                        .v("float", 0)
+                        .v("float", 0)
+                        .v(type, 0.25 * i)
+                        .v(type, 1 - 0.5 * i)
+                        .row();
+                p.v("uchar", 3).v("int", 0).v("int", 1).v("int", 2).row();
+                Mesh m = parse(p.bytes());
+                std::string what = std::string(names[0]) + " " + type;
+                ASSERT_EQ(m.uvs.size(), 6u) << what;
+                EXPECT_EQ(m.uvs[2], 0.25f) << what;
+                EXPECT_EQ(m.uvs[5], 0.0f) << what;
+                EXPECT_EQ(m.texture, "skin map.png") << what;
+            }
+    // Only one of the pair: no texture coordinates; a NaN coordinate: an error naming it.
+    Ply half(Fmt::ascii);
+    half.h("element vertex 1").h("property float x").h("property float y").h("property float z");
+    half.h("property float s").v("float", 0).v("float", 0).v("float", 0).v("float", 0.5).row();
+    EXPECT_FALSE(parse(half.bytes()).has_uvs());
+    Ply nan(Fmt::le);
+    nan.h("element vertex 1").h("property float x").h("property float y").h("property float z");
+    nan.h("property float s").h("property float t");
+    nan.v("float", 0).v("float", 0).v("float", 0).v("float", 0.5).v("float", NAN);
+    EXPECT_TRUE(has(error_of(nan.bytes()), "vertex 0")) << error_of(nan.bytes());
+    EXPECT_TRUE(has(error_of(nan.bytes()), "\"t\"")) << error_of(nan.bytes());
+}
+
 TEST(PlyReader, FloatAndWideIntegerColours) {
     for (Fmt fmt : {Fmt::ascii, Fmt::le}) {
         Ply p(fmt);

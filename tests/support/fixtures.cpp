@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -141,6 +142,78 @@ void write_test_ply(const std::string& path, const Mesh& mesh) {
         }
     }
     write_file(path, s);
+}
+
+namespace {
+uint32_t crc32_of(const std::string& bytes) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (unsigned char b : bytes) {
+        c ^= b;
+        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return ~c;
+}
+void put_be32(std::string& s, uint32_t v) {
+    for (int k = 3; k >= 0; --k) s.push_back(char((v >> (8 * k)) & 0xFF));
+}
+}  // namespace
+
+std::string write_test_png(const std::string& path, uint32_t w, uint32_t h,
+                           const std::vector<uint8_t>& rgb) {
+    std::string raw;  // filter byte 0 + the row
+    for (uint32_t y = 0; y < h; ++y) {
+        raw.push_back(0);
+        raw.append(reinterpret_cast<const char*>(rgb.data()) + size_t(y) * w * 3, size_t(w) * 3);
+    }
+    std::string z = "\x78\x01";  // zlib header, then stored blocks of up to 65535 bytes
+    uint32_t a = 1, b = 0;
+    for (unsigned char c : raw) a = (a + c) % 65521, b = (b + a) % 65521;
+    for (size_t at = 0; at < raw.size() || at == 0; at += 65535) {
+        size_t n = std::min<size_t>(65535, raw.size() - at);
+        z.push_back(at + n >= raw.size() ? 1 : 0);
+        z.push_back(char(n & 0xFF)), z.push_back(char(n >> 8));
+        z.push_back(char(~n & 0xFF)), z.push_back(char((~n >> 8) & 0xFF));
+        z.append(raw, at, n);
+        if (n == 0) break;
+    }
+    put_be32(z, (b << 16) | a);
+    std::string png = "\x89PNG\r\n\x1a\n";
+    auto chunk = [&](const char* type, const std::string& data) {
+        put_be32(png, uint32_t(data.size()));
+        std::string body = std::string(type, 4) + data;
+        png += body;
+        put_be32(png, crc32_of(body));
+    };
+    std::string ihdr;
+    put_be32(ihdr, w);
+    put_be32(ihdr, h);
+    ihdr += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB
+    chunk("IHDR", ihdr);
+    chunk("IDAT", z);
+    chunk("IEND", "");
+    write_file(path, png);
+    return png;
+}
+
+std::string write_textured_quad_poses(const std::string& dir, const std::string& spelling) {
+    std::filesystem::create_directories(dir);
+    write_test_png(dir + "/quad.png", 2, 2, {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 0});
+    const std::string u = spelling.substr(0, spelling.find(' ')),
+                      v = spelling.substr(spelling.find(' ') + 1);
+    for (int k = 0; k < 3; ++k) {
+        char z_text[16];
+        std::snprintf(z_text, sizeof z_text, "%g", 0.25 * k);
+        const std::string z = z_text;
+        write_file(dir + "/quad_" + std::to_string(k) + ".ply",
+                   "ply\nformat ascii 1.0\ncomment TextureFile quad.png\nelement vertex 4\n"
+                   "property float x\nproperty float y\nproperty float z\nproperty float " +
+                       u + "\nproperty float " + v +
+                       "\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                       "0 0 " +
+                       z + " 0 0\n1 0 " + z + " 1 0\n1 1 " + z + " 1 1\n0 1 " + z +
+                       " 0 1\n3 0 1 2\n3 0 2 3\n");
+    }
+    return dir;
 }
 
 std::vector<std::string> every_bake_output(const std::string& dir,

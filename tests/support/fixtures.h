@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the tests: scratch directories, files, running the keybake binary.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,17 @@ RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& op
 // Writes a mesh as a binary little-endian PLY with float xyz, uchar RGBA colours when
 // present and `list uchar int vertex_indices` faces. Independent of io/'s writers.
 void write_test_ply(const std::string& path, const Mesh& mesh);
+
+// A w x h RGB8 PNG of `rgb` (w * h * 3 bytes, rows top first), written without zlib (stored
+// deflate blocks): a texture fixture whose every pixel the tests know. Returns its bytes.
+std::string write_test_png(const std::string& path, uint32_t w, uint32_t h,
+                           const std::vector<uint8_t>& rgb);
+
+// Three poses of a textured unit quad (4 vertices, 2 triangles) moving along z, written as
+// ASCII PLY with "s t" UVs (u = x, v = y) and "comment TextureFile quad.png", plus
+// quad.png: 2 x 2 pixels, red top left, green top right, blue bottom left, yellow bottom
+// right (as the image is stored, top row first). `spelling`: the UV property names.
+std::string write_textured_quad_poses(const std::string& dir, const std::string& spelling = "s t");
 
 // `poses` small poses of a tetrahedron (t0.ply, t1.ply, ..., growing by 10 % each) written
 // into `dir`, which is created. Returns `dir`.

@@ -1,0 +1,94 @@
+// Appearance through the keybake binary: texture coordinates and the texture a pose names
+// reach the glTF; a texture that is missing is a warning (the bake goes on), one given with
+// --texture that cannot be used is exit 2 with nothing written; --no-texture drops both;
+// poses whose texture coordinates differ are exit 2 naming the file and the vertex.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/fixtures.h"
+
+namespace kb {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_keybake;
+
+nlohmann::json gltf_json(const std::string& path) {
+    return nlohmann::json::parse(test::read_file(path));
+}
+
+TEST(AppearanceCli, EverySpellingReachesTheGltfWithItsTexture) {
+    const char* spellings[] = {"s t", "u v", "texture_u texture_v", "texture_s texture_t"};
+    for (size_t i = 0; i < std::size(spellings); ++i) {
+        const char* spelling = spellings[i];
+        std::string d = test::write_textured_quad_poses(
+            test::scratch_dir("look_spelling_" + std::to_string(i)), spelling);
+        auto r = run_keybake({"bake", d, "-o", d + "/out/a.gltf", "--json", "-q"});
+        ASSERT_EQ(r.code, 0) << r.err;
+        auto summary = nlohmann::json::parse(r.out);
+        EXPECT_EQ(summary["texture"], d + "/quad.png");
+        EXPECT_EQ(summary["texture_coordinates"], true);
+        auto j = gltf_json(d + "/out/a.gltf");
+        EXPECT_EQ(j["meshes"][0]["primitives"][0]["attributes"].count("TEXCOORD_0"), 1u)
+            << spelling;
+        EXPECT_EQ(j["images"][0]["uri"], "a_basecolor.png");
+        EXPECT_EQ(test::read_file(d + "/out/a_basecolor.png"), test::read_file(d + "/quad.png"));
+    }
+}
+
+TEST(AppearanceCli, TextureProblemsWarnOrFailAsTheyShould) {
+    std::string d = test::write_textured_quad_poses(test::scratch_dir("look_problems"));
+    fs::rename(d + "/quad.png", d + "/elsewhere.png");
+    // Named by the poses but missing: a warning naming it, exit 0, UVs kept.
+    auto r = run_keybake({"bake", d, "-o", d + "/o1/a.glb"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("Warning: " + d + "/quad.png: the texture cannot be read"),
+              std::string::npos)
+        << r.err;
+    // --texture that cannot be read or is not an image: exit 2, one line, nothing written.
+    test::write_file(d + "/not_an_image.png", "GIF89a...");
+    for (const std::string& bad : {d + "/missing.png", d + "/not_an_image.png"}) {
+        r = run_keybake({"bake", d, "-o", d + "/o2/a.glb", "--texture", bad});
+        EXPECT_EQ(r.code, 2) << bad;
+        EXPECT_EQ(r.err.rfind("Error: --texture " + bad + ": ", 0), 0u) << r.err;
+        EXPECT_FALSE(fs::exists(d + "/o2"));
+    }
+    // A header claiming more pixels than keybake accepts is refused before decoding.
+    std::string huge = test::read_file(d + "/elsewhere.png");
+    huge[16] = char(0x7f);  // IHDR width: 2^30 and more
+    test::write_file(d + "/huge.png", huge);
+    r = run_keybake({"bake", d, "-o", d + "/o2/a.glb", "--texture", d + "/huge.png"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("outside the 1 to 16384 x 16384"), std::string::npos) << r.err;
+    // --texture gives one; --no-texture drops coordinates and texture.
+    r = run_keybake({"bake", d, "-o", d + "/o3/a.gltf", "--texture", d + "/elsewhere.png", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(test::read_file(d + "/o3/a_basecolor.png"), test::read_file(d + "/elsewhere.png"));
+    r = run_keybake({"bake", d, "-o", d + "/o4/a.gltf", "--no-texture", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = gltf_json(d + "/o4/a.gltf");
+    EXPECT_EQ(j["meshes"][0]["primitives"][0]["attributes"].count("TEXCOORD_0"), 0u);
+    EXPECT_EQ(j.count("images"), 0u);
+    r = run_keybake({"bake", d, "-o", d + "/o5/a.glb", "--no-texture", "--texture", "x.png"});
+    EXPECT_EQ(r.code, 2);
+}
+
+TEST(AppearanceCli, PosesWhoseTextureCoordinatesDifferAreExit2) {
+    std::string d = test::write_textured_quad_poses(test::scratch_dir("look_differ"));
+    std::string pose = test::read_file(d + "/quad_2.ply");
+    pose.replace(pose.find("1 1 0.5 1 1"), 11, "1 1 0.5 1 0.5");
+    test::write_file(d + "/quad_2.ply", pose);
+    auto r = run_keybake({"bake", d, "-o", d + "/out/f_%02d.ply"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err, "Error: " + d +
+                         "/quad_2.ply: texture coordinates of vertex 2 (1, 0.5) differ "
+                         "from (1, 1) in " +
+                         d + "/quad_0.ply (all poses must share them)\n");
+    EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+}  // namespace
+}  // namespace kb
