@@ -14,6 +14,10 @@ struct Mesh {
     // #V by 2 texture coordinates as the file has them (u right, v up: origin bottom left);
     // empty when the file has none.
     std::vector<float> uvs;
+    // 2 texture coordinates per face corner, in face_indices order (MeshLab's per-face
+    // "texcoord"); empty when the file has none. load_poses splits the vertices whose
+    // corners disagree (core/pose_set.h: split_corner_uvs).
+    std::vector<float> corner_uvs;
     std::string texture;  // the texture file the mesh names (PLY comment TextureFile), or ""
     // Polygon faces in CSR form: face f has vertices face_indices[face_offsets[f] ..
     // face_offsets[f+1]). face_offsets has face_count()+1 entries (or is empty: no faces).

@@ -13,6 +13,7 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
         set.positions.push_back(std::move(mesh.positions));
         if (mesh.has_colors()) set.colors.push_back(std::move(mesh.colors));
         set.uvs = std::move(mesh.uvs);
+        set.corner_uvs = std::move(mesh.corner_uvs);
         set.texture = std::move(mesh.texture);
         set.face_offsets = std::move(mesh.face_offsets);
         set.face_indices = std::move(mesh.face_indices);
@@ -50,6 +51,24 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
             throw InputError(name + text + first + " (all poses must share them)");
         }
 
+    if (mesh.corner_uvs.empty() != set.corner_uvs.empty())
+        throw InputError(name +
+                         (set.corner_uvs.empty()
+                              ? ": has per-corner texture coordinates, " + first + " has none"
+                              : ": no per-corner texture coordinates, " + first + " has them") +
+                         " (all poses must share them, as they share faces)");
+    for (size_t i = 0; i < mesh.corner_uvs.size(); ++i)
+        if (!(std::fabs(mesh.corner_uvs[i] - set.corner_uvs[i]) <= 1e-6f)) {
+            const size_t c = i / 2;
+            char text[200];
+            std::snprintf(text, sizeof text,
+                          ": texture coordinates of face corner %zu (%.9g, %.9g) differ from "
+                          "(%.9g, %.9g) in ",
+                          c, double(mesh.corner_uvs[2 * c]), double(mesh.corner_uvs[2 * c + 1]),
+                          double(set.corner_uvs[2 * c]), double(set.corner_uvs[2 * c + 1]));
+            throw InputError(name + text + first + " (all poses must share them)");
+        }
+
     // colors.size() == index exactly while every pose so far had colours.
     std::string warning;
     size_t index = set.positions.size();
@@ -65,6 +84,53 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
     set.names.push_back(name);
     set.positions.push_back(std::move(mesh.positions));
     return warning;
+}
+
+void split_corner_uvs(PoseSet& set) {
+    if (set.corner_uvs.empty()) return;
+    const size_t m = set.vertex_count();
+    std::vector<float> uvs(2 * m, 0.0f);
+    std::vector<bool> used(m, false);
+    // The split vertices of one input vertex form a chain: v -> its first copy -> ...
+    std::vector<uint32_t> next(m, UINT32_MAX);
+    std::vector<uint32_t> sources;
+    for (size_t c = 0; c < set.face_indices.size(); ++c) {
+        const uint32_t v = set.face_indices[c];
+        const float u0 = set.corner_uvs[2 * c], u1 = set.corner_uvs[2 * c + 1];
+        if (!used[v]) {  // the first corner of v keeps v
+            used[v] = true;
+            uvs[2 * v] = u0, uvs[2 * v + 1] = u1;
+            continue;
+        }
+        uint32_t at = v;
+        while (!(uvs[2 * at] == u0 && uvs[2 * at + 1] == u1)) {
+            if (next[at] == UINT32_MAX) {  // a UV this vertex has not had: a new vertex
+                if (m + sources.size() >= UINT32_MAX)
+                    throw InputError(set.names.front() +
+                                     ": too many vertices after splitting "
+                                     "the texture coordinates");
+                next[at] = uint32_t(m + sources.size());
+                sources.push_back(v);
+                uvs.insert(uvs.end(), {u0, u1});
+                next.push_back(UINT32_MAX);
+            }
+            at = next[at];
+        }
+        set.face_indices[c] = at;
+    }
+    // The added vertices copy their originals in every pose.
+    for (auto* arrays : {&set.positions, &set.colors}) {
+        const size_t n = arrays == &set.positions ? 3 : 4;
+        for (std::vector<float>& a : *arrays) {
+            a.reserve(a.size() + n * sources.size());
+            for (uint32_t v : sources)
+                for (size_t k = 0; k < n; ++k) a.push_back(a[n * v + k]);
+        }
+    }
+    set.uvs = std::move(uvs);
+    set.corner_uvs.clear();
+    set.corner_uvs.shrink_to_fit();
+    set.split_sources = std::move(sources);
 }
 
 }  // namespace kb

@@ -19,6 +19,12 @@ struct PoseSet {
     // Texture coordinates, static like the faces: pose 0's (#V by 2, v up as in the files),
     // which every pose must carry too; empty when the poses have none.
     std::vector<float> uvs;
+    // Per-corner texture coordinates of pose 0 until split_corner_uvs turns them into
+    // per-vertex ones (then empty).
+    std::vector<float> corner_uvs;
+    // After split_corner_uvs: for each vertex added by the split, the input vertex it copies
+    // (vertex m + i, m the vertex count of the files, copies vertex split_sources[i]).
+    std::vector<uint32_t> split_sources;
     // The texture file: the one pose 0 names (resolved against its directory by
     // load_poses), or --texture; "" for none.
     std::string texture;
@@ -47,5 +53,14 @@ struct PoseSet {
 // warning to print (or "") when colours are present in some poses but not all (the set falls back
 // to pose 0's).
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name);
+
+// Per-corner texture coordinates -> per-vertex ones, as glTF and the mesh formats need:
+// corners of one vertex that carry different UVs get a vertex each. The first corner of a
+// vertex (in face order) keeps it; each other distinct UV of that vertex adds one vertex at
+// the end, which copies the original's position (in every pose) and colour, so it moves
+// exactly as its original. The split depends only on pose 0's faces and corner UVs, which
+// every pose shares, so it is the same for every pose. A vertex no corner uses gets (0, 0).
+// No-op without corner UVs.
+void split_corner_uvs(PoseSet& set);
 
 }  // namespace kb

@@ -300,6 +300,8 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
             if (!w.empty()) warnings.push_back(std::move(w));
         }
     }
+    // Per-corner UVs (MeshLab) become per-vertex ones, splitting where corners disagree.
+    split_corner_uvs(set);
     return set;
 }
 

@@ -59,7 +59,21 @@ bool parse_type(std::string_view s, Type& t) {
 }
 
 // What a property means to keybake; everything else is read and dropped.
-enum class Role : uint8_t { skip, x, y, z, red, green, blue, alpha, u, v, indices };
+enum class Role : uint8_t {
+    skip,
+    x,
+    y,
+    z,
+    red,
+    green,
+    blue,
+    alpha,
+    u,
+    v,
+    indices,
+    corner_uv,
+    texnumber
+};
 
 struct Property {
     std::string name;
@@ -85,9 +99,10 @@ struct Header {
     int face = -1;
     bool colors = false;
     bool uvs = false;
-    std::string texture;   // comment TextureFile NAME (the first one)
-    size_t body = 0;       // byte offset of the first body byte
-    size_t body_line = 1;  // line number of that byte (ascii)
+    std::vector<std::string> textures;  // comment TextureFile NAME, in order (texnumber)
+    bool corner_uvs = false;            // a face texcoord list (MeshLab)
+    size_t body = 0;                    // byte offset of the first body byte
+    size_t body_line = 1;               // line number of that byte (ascii)
 };
 
 std::string str(uint64_t v) {
@@ -178,6 +193,16 @@ void assign_roles(Header& h, Fail fail) {
             found = true;
             p.role = Role::indices;
         }
+        // MeshLab's per-corner texture coordinates (2 per corner) and the TextureFile each
+        // face uses.
+        for (Property& p : e.props) {
+            if (p.name == "texcoord" && p.list && !h.corner_uvs) {
+                p.role = Role::corner_uv;
+                h.corner_uvs = true;
+            } else if (p.name == "texnumber" && !p.list && is_integer(p.type)) {
+                p.role = Role::texnumber;
+            }
+        }
         if (!found && e.count > 0) fail(e.line, "the face element has no vertex_indices list");
     }
 }
@@ -222,12 +247,12 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
         }
         std::vector<std::string_view> t = split(text);
         std::string_view kw = t.empty() ? std::string_view() : t[0];
-        if (kw == "comment" && t.size() > 2 && t[1] == "TextureFile" && h.texture.empty()) {
+        if (kw == "comment" && t.size() > 2 && t[1] == "TextureFile") {
             // The rest of the line, spaces included (MeshLab, Blender: a file name).
             size_t at = text.find("TextureFile") + std::string_view("TextureFile").size();
             std::string_view rest = text.substr(at);
             while (!rest.empty() && scan::is_blank(rest.front())) rest.remove_prefix(1);
-            h.texture = std::string(rest);
+            h.textures.emplace_back(rest);
             continue;
         }
         if (kw == "comment" || kw == "obj_info") continue;
@@ -515,7 +540,33 @@ void read_faces(const Header& h, Src& src, Mesh& m) {
     for (uint64_t i = 0; i < e.count; ++i) {
         src.index = i;
         src.begin_record();
+        size_t corners = 0, corner_values = 0;
+        bool had_uvs = false;
         for (const Property& p : e.props) {
+            if (p.role == Role::corner_uv) {
+                int64_t n = src.read_int(p.count_type, p);
+                if (n < 0 || uint64_t(n) > src.bytes_left())
+                    src.fail("texcoord list of " + std::to_string(n) + " values");
+                corner_values = size_t(n);
+                had_uvs = true;
+                for (int64_t k = 0; k < n; ++k) {
+                    double v = src.read_real(p.type, p);
+                    if (!std::isfinite(v) || std::fabs(v) > FLT_MAX)
+                        src.fail("texture coordinate " + std::to_string(v) +
+                                 " is not a finite float");
+                    m.corner_uvs.push_back(float(v));
+                }
+                continue;
+            }
+            if (p.role == Role::texnumber) {
+                int64_t t = src.read_int(p.type, p);
+                const size_t textures = std::max<size_t>(1, h.textures.size());
+                if (t < 0 || uint64_t(t) >= textures)
+                    src.fail("texnumber " + std::to_string(t) + " out of range (" +
+                             std::to_string(h.textures.size()) + " TextureFile comments)");
+                if (i == 0 && uint64_t(t) < h.textures.size()) m.texture = h.textures[size_t(t)];
+                continue;
+            }
             if (p.role != Role::indices) {
                 src.skip(p);
                 continue;
@@ -542,6 +593,10 @@ void read_faces(const Header& h, Src& src, Mesh& m) {
                 m.face_indices.push_back(uint32_t(v));
             }
         }
+        corners = m.face_indices.size() - m.face_offsets.back();
+        if (h.corner_uvs && (!had_uvs || corner_values != 2 * corners))
+            src.fail("texcoord list of " + std::to_string(corner_values) +
+                     " values, expected 2 x " + std::to_string(corners) + " corners");
         m.face_offsets.push_back(uint32_t(m.face_indices.size()));
         src.end_record();
     }
@@ -579,7 +634,7 @@ Mesh parse_ply(const char* data, size_t size, const std::string& name) {
     m.positions.resize(size_t(3 * vcount));
     if (h.colors) m.colors.assign(size_t(4 * vcount), 1.0f);
     if (h.uvs) m.uvs.resize(size_t(2 * vcount));
-    m.texture = h.texture;
+    if (!h.textures.empty()) m.texture = h.textures.front();  // texnumber of face 0 may change it
     if (fcount > 0) {
         m.face_offsets.reserve(size_t(fcount + 1));
         m.face_offsets.push_back(0);

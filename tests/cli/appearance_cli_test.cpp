@@ -8,6 +8,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "io/mesh_reader.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {
@@ -88,6 +89,46 @@ TEST(AppearanceCli, PosesWhoseTextureCoordinatesDifferAreExit2) {
                          "from (1, 1) in " +
                          d + "/quad_0.ply (all poses must share them)\n");
     EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+// MeshLab's per-corner UVs: the seam's vertices split, and every corner of the output keeps
+// its source position (in every pose) and UV.
+TEST(AppearanceCli, PerCornerUvsSplitAndEveryCornerKeepsPositionAndUv) {
+    std::string d = test::scratch_dir("look_corners");
+    const float uv[6][2] = {{0, 0}, {0.5f, 0}, {0.5f, 0.5f}, {0.6f, 0}, {0.9f, 0.5f}, {0.6f, 0.5f}};
+    for (int k = 0; k < 3; ++k) {
+        std::string z = std::to_string(k);
+        std::string text =
+            "ply\nformat ascii 1.0\ncomment TextureFile skin.png\nelement vertex 4\n"
+            "property float x\nproperty float y\nproperty float z\nelement face 2\n"
+            "property list uchar int vertex_indices\nproperty list uchar float texcoord\n"
+            "end_header\n0 0 " +
+            z + "\n1 0 0\n1 1 " + z + "\n0 1 0\n3 0 1 2 6";
+        for (int c = 0; c < 3; ++c)
+            text += " " + std::to_string(uv[c][0]) + " " + std::to_string(uv[c][1]);
+        text += "\n3 0 2 3 6";
+        for (int c = 3; c < 6; ++c)
+            text += " " + std::to_string(uv[c][0]) + " " + std::to_string(uv[c][1]);
+        test::write_file(d + "/p" + z + ".ply", text + "\n");
+    }
+    auto r = run_keybake({"bake", d, "-o", d + "/out/f_%02d.ply", "--fps", "5", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const int corner_vertex[6] = {0, 1, 2, 0, 2, 3};
+    for (int k = 0; k < 3; ++k) {  // frames 0, 1, 2 at 5 fps are the keyframes (0.2 s apart)
+        Mesh m = read_mesh(d + "/out/f_0" + std::to_string(k) + ".ply");
+        ASSERT_EQ(m.vertex_count(), 6u);  // vertices 0 and 2 split
+        ASSERT_EQ(m.face_indices.size(), 6u);
+        for (int c = 0; c < 6; ++c) {
+            uint32_t v = m.face_indices[size_t(c)];
+            const int src = corner_vertex[c];
+            const float want[3] = {float(src == 1 || src == 2), float(src >= 2),
+                                   src == 0 || src == 2 ? float(k) : 0.0f};
+            for (int a = 0; a < 3; ++a)
+                EXPECT_FLOAT_EQ(m.positions[3 * v + size_t(a)], want[a]) << k << " " << c;
+            EXPECT_FLOAT_EQ(m.uvs[2 * v], uv[c][0]) << c;
+            EXPECT_FLOAT_EQ(m.uvs[2 * v + 1], uv[c][1]) << c;
+        }
+    }
 }
 
 }  // namespace

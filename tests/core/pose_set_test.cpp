@@ -50,5 +50,59 @@ TEST(PoseSet, TextureCoordinatesAreStaticLikeTheFaces) {
               "they share faces)");
 }
 
+// Two triangles of a quad whose shared edge is a UV seam: its two vertices split, the split
+// copies move with their originals in every pose, the faces use them, every corner keeps its
+// UV; the same split for every pose.
+TEST(PoseSet, PerCornerTextureCoordinatesSplitAtSeams) {
+    PoseSet set;
+    for (int k = 0; k < 2; ++k) {
+        Mesh m;
+        m.positions = {0, 0, float(k), 1, 0, 0, 1, 1, 0, 0, 1, 0, 5, 5, 5};  // vertex 4: unused
+        m.colors.assign(20, 0.5f);
+        m.colors[4 * 2] = 1.0f;
+        m.face_offsets = {0, 3, 6};
+        m.face_indices = {0, 1, 2, 0, 2, 3};
+        // Corners 0 and 2 (vertex 0, 2) of face 0 differ from corners 3 and 4 of face 1.
+        m.corner_uvs = {0, 0, 0.5f, 0, 0.5f, 0.5f, 0.6f, 0, 0.9f, 0.5f, 0.6f, 0.5f};
+        add_pose(set, std::move(m), "k" + std::to_string(k));
+    }
+    split_corner_uvs(set);
+    ASSERT_EQ(set.vertex_count(), 7u);
+    EXPECT_EQ(set.split_sources, (std::vector<uint32_t>{0, 2}));
+    EXPECT_EQ(set.face_indices, (std::vector<uint32_t>{0, 1, 2, 5, 6, 3}));
+    EXPECT_TRUE(set.corner_uvs.empty());
+    const std::vector<float> corner_uvs = {0,    0, 0.5f, 0,    0.5f, 0.5f,
+                                           0.6f, 0, 0.9f, 0.5f, 0.6f, 0.5f};
+    for (size_t c = 0; c < 6; ++c) {
+        uint32_t v = set.face_indices[c];
+        EXPECT_EQ(set.uvs[2 * v], corner_uvs[2 * c]) << c;
+        EXPECT_EQ(set.uvs[2 * v + 1], corner_uvs[2 * c + 1]) << c;
+    }
+    EXPECT_EQ(set.uvs[8], 0.0f);  // vertex 4, in no face
+    for (size_t k = 0; k < 2; ++k) {
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_EQ(set.positions[k][3 * 5 + a], set.positions[k][3 * 0 + a]);
+            EXPECT_EQ(set.positions[k][3 * 6 + a], set.positions[k][3 * 2 + a]);
+        }
+        EXPECT_EQ(set.colors[k][4 * 6], 1.0f);  // vertex 2's colour
+    }
+    EXPECT_EQ(set.positions[1][3 * 5 + 2], 1.0f);  // moves as vertex 0 does
+}
+
+TEST(PoseSet, PerCornerTextureCoordinatesMustAgreeAcrossPoses) {
+    PoseSet set;
+    Mesh a;
+    a.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    a.face_offsets = {0, 3};
+    a.face_indices = {0, 1, 2};
+    a.corner_uvs = {0, 0, 1, 0, 0, 1};
+    Mesh b = a;
+    b.corner_uvs[3] = 0.5f;
+    add_pose(set, std::move(a), "a.ply");
+    EXPECT_EQ(error_of(set, std::move(b), "b.ply"),
+              "b.ply: texture coordinates of face corner 1 (1, 0.5) differ from (1, 0) in a.ply "
+              "(all poses must share them)");
+}
+
 }  // namespace
 }  // namespace kb

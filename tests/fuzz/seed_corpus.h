@@ -170,10 +170,12 @@ inline std::string ply_file(const PlyForm& f) {
             if (f.face_extras) put(body, ascii, be, "uchar", double(i));
             put(body, ascii, be, f.count_type, double(face.size()));
             for (int v : face) put(body, ascii, be, f.index_type, double(v));
-            if (f.face_extras) {
-                put(body, ascii, be, "uchar", 2);
-                put(body, ascii, be, "float", 0.5);
-                put(body, ascii, be, "float", 0.75);
+            if (f.face_extras) {  // MeshLab's per-corner UVs: 2 per corner
+                put(body, ascii, be, "uchar", double(2 * face.size()));
+                for (size_t k = 0; k < face.size(); ++k) {
+                    put(body, ascii, be, "float", 0.5);
+                    put(body, ascii, be, "float", 0.75);
+                }
             }
             end_record();
         }

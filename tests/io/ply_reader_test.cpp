@@ -245,6 +245,42 @@ TEST(PlyReader, TextureCoordinatesInEverySpellingAndTheTextureFile) {
     EXPECT_TRUE(has(error_of(nan.bytes()), "\"t\"")) << error_of(nan.bytes());
 }
 
+// MeshLab's layout: per-corner "texcoord" lists on the face element and "texnumber" choosing
+// among the TextureFile comments; lists of the wrong length and texnumbers out of range are
+// errors naming the face.
+TEST(PlyReader, MeshLabPerCornerTexcoordAndTexnumber) {
+    for (Fmt fmt : {Fmt::ascii, Fmt::le, Fmt::be}) {
+        auto file = [&](int texnumber, int extra_values) {
+            Ply p(fmt);
+            p.h("comment TextureFile a.png").h("comment TextureFile b.jpg").h("element vertex 4");
+            p.h("property float x").h("property float y").h("property float z");
+            p.h("element face 2").h("property list uchar int vertex_indices");
+            p.h("property list uchar float texcoord").h("property int texnumber");
+            for (int i = 0; i < 4; ++i) p.v("float", i & 1).v("float", i >> 1).v("float", 0).row();
+            p.v("uchar", 3).v("int", 0).v("int", 1).v("int", 3);
+            p.v("uchar", 6 + extra_values);
+            for (int k = 0; k < 6 + extra_values; ++k) p.v("float", 0.125 * k);
+            p.v("int", texnumber).row();
+            p.v("uchar", 3).v("int", 0).v("int", 3).v("int", 2);
+            p.v("uchar", 6).v("float", 0.9).v("float", 0.1).v("float", 0.5).v("float", 0.5);
+            p.v("float", 0).v("float", 1).v("int", texnumber).row();
+            return p.bytes();
+        };
+        Mesh m = parse(file(1, 0));
+        ASSERT_EQ(m.corner_uvs.size(), 12u);
+        EXPECT_EQ(m.corner_uvs[5], 0.625f);
+        EXPECT_EQ(m.corner_uvs[6], 0.9f);
+        EXPECT_EQ(m.texture, "b.jpg");
+        EXPECT_EQ(parse(file(0, 0)).texture, "a.png");
+        EXPECT_TRUE(
+            has(error_of(file(0, 2)), "face 0: texcoord list of 8 values, expected 2 x 3 corners"))
+            << error_of(file(0, 2));
+        EXPECT_TRUE(
+            has(error_of(file(2, 0)), "face 0: texnumber 2 out of range (2 TextureFile comments)"))
+            << error_of(file(2, 0));
+    }
+}
+
 TEST(PlyReader, FloatAndWideIntegerColours) {
     for (Fmt fmt : {Fmt::ascii, Fmt::le}) {
         Ply p(fmt);
@@ -311,8 +347,8 @@ TEST(PlyReader, SkipsOtherElementsAndProperties) {
         for (int f = 0, k = 0; f < 2; ++f) {
             p.v("uchar", 7).v("uchar", sizes[f]);
             for (int j = 0; j < sizes[f]; ++j) p.v("int", idx[k++]);
-            p.v("uchar", 6);
-            for (int j = 0; j < 6; ++j) p.v("float", 0.5);
+            p.v("uchar", 2 * sizes[f]);  // MeshLab's per-corner UVs: read, 2 per corner
+            for (int j = 0; j < 2 * sizes[f]; ++j) p.v("float", 0.5);
             p.v("uchar", 200).v("uint", f).row();
         }
         p.v("int", 3).v("short", 1).v("short", 2).v("short", 3).row();
@@ -326,6 +362,7 @@ TEST(PlyReader, SkipsOtherElementsAndProperties) {
         EXPECT_EQ(m.face_offsets, kSquareOffsets);
         EXPECT_EQ(m.face_indices, kSquareIndices);
         EXPECT_FALSE(m.has_colors());
+        EXPECT_EQ(m.corner_uvs, std::vector<float>(14, 0.5f));
     }
 }
 
