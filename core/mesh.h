@@ -18,7 +18,9 @@ struct Mesh {
     // "texcoord"); empty when the file has none. load_poses splits the vertices whose
     // corners disagree (core/pose_set.h: split_corner_uvs).
     std::vector<float> corner_uvs;
-    std::string texture;  // the texture file the mesh names (PLY comment TextureFile), or ""
+    std::string texture;  // the texture file the mesh names (PLY TextureFile, MTL map_Kd), or ""
+    // The material's base colour and opacity (OBJ: MTL Kd and d / 1 - Tr); empty for none.
+    std::vector<float> base_color;
     // Polygon faces in CSR form: face f has vertices face_indices[face_offsets[f] ..
     // face_offsets[f+1]). face_offsets has face_count()+1 entries (or is empty: no faces).
     std::vector<uint32_t> face_offsets;

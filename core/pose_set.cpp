@@ -15,6 +15,7 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
         set.uvs = std::move(mesh.uvs);
         set.corner_uvs = std::move(mesh.corner_uvs);
         set.texture = std::move(mesh.texture);
+        set.base_color = std::move(mesh.base_color);
         set.face_offsets = std::move(mesh.face_offsets);
         set.face_indices = std::move(mesh.face_indices);
         return {};

@@ -28,6 +28,7 @@ struct PoseSet {
     // The texture file: the one pose 0 names (resolved against its directory by
     // load_poses), or --texture; "" for none.
     std::string texture;
+    std::vector<float> base_color;  // pose 0's material colour, RGBA; empty for none
 
     size_t keyframe_count() const { return positions.size(); }
     size_t vertex_count() const { return positions.empty() ? 0 : positions[0].size() / 3; }

@@ -113,15 +113,22 @@ private:
         // Clay when there are neither vertex colours nor a texture; white so COLOR_0 and the
         // texture show as they are otherwise (glTF multiplies them).
         double base = layout_.color >= 0 || textured() ? 1.0 : 0.8;
+        // A source material's colour and opacity (OBJ: MTL Kd, d) when the poses have one.
+        const std::vector<float>& source = poses_.base_color;
+        const double rgba[4] = {
+            source.empty() ? base : double(source[0]), source.empty() ? base : double(source[1]),
+            source.empty() ? base : double(source[2]), source.empty() ? 1.0 : double(source[3])};
         j_.key("materials").begin_array().begin_object();
         j_.field("name", "keybake");
         j_.key("pbrMetallicRoughness").begin_object();
-        j_.key("baseColorFactor").begin_array().number(base).number(base).number(base).number(1);
+        j_.key("baseColorFactor").begin_array();
+        for (double c : rgba) j_.number(c);
         j_.end_array();
         if (textured()) j_.key("baseColorTexture").begin_object().field("index", 0).end_object();
         j_.key("metallicFactor").number(0).key("roughnessFactor").number(0.8);
         j_.end_object();
         j_.field("doubleSided", true);
+        if (rgba[3] < 1.0) j_.field("alphaMode", "BLEND");
         j_.end_object().end_array();
         if (!textured()) return;
         // Linear filtering with mipmaps, repeat: what exporters write for a character's map.

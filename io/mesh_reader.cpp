@@ -5,16 +5,20 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "io/paths.h"
@@ -136,6 +140,171 @@ ObjCounts count_obj_records(const FileBytes& b) {
     return c;
 }
 
+// One line of a text file at a time, without its line end and surrounding blanks.
+struct Lines {
+    const char* p;
+    const char* end;
+    size_t number = 0;
+    bool next(std::string_view& line) {
+        if (p >= end) return false;
+        const char* nl = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
+        const char* e = nl ? nl : end;
+        line = std::string_view(p, size_t(e - p));
+        p = nl ? nl + 1 : end;
+        ++number;
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+            line.remove_suffix(1);
+        while (!line.empty() && (line.front() == ' ' || line.front() == '\t'))
+            line.remove_prefix(1);
+        return true;
+    }
+};
+
+std::vector<std::string_view> words(std::string_view line) {
+    std::vector<std::string_view> w;
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+        size_t b = i;
+        while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+        if (i > b) w.push_back(line.substr(b, i - b));
+    }
+    return w;
+}
+
+bool number_of(std::string_view text, double& v) {
+    std::string s(text);
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return end && *end == 0 && !s.empty() && std::isfinite(v);
+}
+
+// The material `name` of an MTL file: Kd, d / Tr and map_Kd (relative to the MTL), into m.
+// A missing MTL or material is a warning (printed) and no material; a map_Kd with options
+// (-s, -o, -bm, ...) is an InputError: keybake does not transform UVs.
+void read_mtl(const std::string& path, const std::string& name, Mesh& m) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+        std::fprintf(stderr, "Warning: %s: the material library cannot be read: no material\n",
+                     path.c_str());
+        return;
+    }
+    FileBytes b = load_file(path);
+    Lines lines{b.data(), b.data() + b.size};
+    std::string_view line;
+    bool in = false, found = false;
+    float kd[3] = {1, 1, 1}, alpha = 1;
+    while (lines.next(line)) {
+        std::vector<std::string_view> w = words(line);
+        if (w.empty() || w[0].front() == '#') continue;
+        auto fail = [&](const std::string& what) {
+            throw InputError(path + ": line " + std::to_string(lines.number) + ": " + what);
+        };
+        if (w[0] == "newmtl") {
+            in = w.size() > 1 && line.substr(line.find(w[1])) == name;
+            found = found || in;
+            continue;
+        }
+        if (!in) continue;
+        if (w[0] == "Kd" && w.size() >= 4) {
+            for (int k = 0; k < 3; ++k) {
+                double v;
+                if (!number_of(w[size_t(k) + 1], v)) fail("Kd needs three numbers");
+                kd[k] = float(std::clamp(v, 0.0, 1.0));
+            }
+        } else if ((w[0] == "d" || w[0] == "Tr") && w.size() >= 2) {
+            double v;
+            if (!number_of(w.back(), v)) fail(std::string(w[0]) + " needs a number");
+            v = std::clamp(v, 0.0, 1.0);
+            alpha = float(w[0] == "d" ? v : 1.0 - v);
+        } else if (w[0] == "map_Kd" && w.size() >= 2) {
+            if (w[1].front() == '-')
+                fail("map_Kd option " + std::string(w[1]) +
+                     " is not supported (keybake does not scale or offset texture coordinates: "
+                     "bake them into the UVs in the exporter)");
+            std::filesystem::path t(std::string(line.substr(line.find(w[1]))));
+            if (t.is_relative()) t = std::filesystem::path(path).parent_path() / t;
+            m.texture = t.lexically_normal().string();
+        }
+    }
+    if (!found) {
+        std::fprintf(stderr, "Warning: %s: no material \"%s\": no material\n", path.c_str(),
+                     name.c_str());
+        return;
+    }
+    m.base_color = {kd[0], kd[1], kd[2], alpha};
+}
+
+// What OpenMesh's OBJ reader drops: "vt" texture coordinates, the "f v/vt/vn" corners that
+// use them (into m.corner_uvs, in face order: OpenMesh keeps the file's faces and corners,
+// which read_mesh checks by counting), and the first material used (mtllib + usemtl).
+void read_obj_appearance(const FileBytes& b, const std::string& path, Mesh& m) {
+    Lines lines{b.data(), b.data() + b.size};
+    std::string_view line;
+    std::vector<float> vt;
+    std::string mtllib, material;
+    size_t face = 0, with_uvs = 0;
+    std::vector<float> corner_uvs;
+    while (lines.next(line)) {
+        std::vector<std::string_view> w = words(line);
+        if (w.empty()) continue;
+        auto fail = [&](const std::string& what) {
+            throw InputError(path + ": line " + std::to_string(lines.number) + ": " + what);
+        };
+        if (w[0] == "vt") {
+            double u, v = 0;
+            if (w.size() < 2 || !number_of(w[1], u) || (w.size() > 2 && !number_of(w[2], v)))
+                fail("vt needs finite numbers u [v [w]]");
+            vt.insert(vt.end(), {float(u), float(v)});
+        } else if (w[0] == "mtllib" && w.size() > 1 && mtllib.empty()) {
+            mtllib = std::string(line.substr(line.find(w[1])));
+        } else if (w[0] == "usemtl" && w.size() > 1 && material.empty()) {
+            material = std::string(line.substr(line.find(w[1])));
+        } else if (w[0] == "f") {
+            if (face >= m.face_count()) fail("more faces than OpenMesh read");
+            const size_t n = m.face_offsets[face + 1] - m.face_offsets[face];
+            if (w.size() - 1 != n)
+                fail("face " + std::to_string(face) + " has " + std::to_string(w.size() - 1) +
+                     " corners, OpenMesh read " + std::to_string(n));
+            size_t have = 0;
+            for (size_t c = 1; c < w.size(); ++c) {
+                size_t slash = w[c].find('/');
+                if (slash == std::string_view::npos) continue;
+                std::string_view t = w[c].substr(slash + 1);
+                t = t.substr(0, t.find('/'));
+                if (t.empty()) continue;  // v//vn
+                long long i = 0;
+                std::string text(t);
+                char* end = nullptr;
+                i = std::strtoll(text.c_str(), &end, 10);
+                const long long count = (long long)(vt.size() / 2);
+                if (!end || *end || i == 0 || i > count || -i > count)
+                    fail("face " + std::to_string(face) + ": texture coordinate index " + text +
+                         " out of range (" + std::to_string(count) + " vt so far)");
+                size_t at = size_t(i > 0 ? i - 1 : count + i);
+                corner_uvs.insert(corner_uvs.end(), {vt[2 * at], vt[2 * at + 1]});
+                ++have;
+            }
+            if (have != 0 && have != n)
+                fail("face " + std::to_string(face) +
+                     ": some corners have texture coordinates, "
+                     "others not");
+            if (have) ++with_uvs;
+            if (!have) corner_uvs.insert(corner_uvs.end(), 2 * n, 0.0f);
+            ++face;
+        }
+    }
+    if (with_uvs != 0 && with_uvs != face)
+        throw InputError(path + ": " + std::to_string(with_uvs) + " of " + std::to_string(face) +
+                         " faces have texture coordinates: all or none must");
+    if (with_uvs) m.corner_uvs = std::move(corner_uvs);
+    if (!mtllib.empty() && !material.empty()) {
+        std::filesystem::path lib(mtllib);
+        if (lib.is_relative()) lib = std::filesystem::path(path).parent_path() / lib;
+        read_mtl(lib.lexically_normal().string(), material, m);
+    }
+}
+
 // OBJ, STL and OM through OpenMesh, with the checks our own readers make.
 Mesh read_with_openmesh(const std::string& path) {
     using OMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
@@ -210,7 +379,8 @@ Mesh read_mesh(const std::string& path) {
         if (ext == ".obj") {
             // OpenMesh silently appends cloned vertices for faces at non-manifold edges and
             // drops faces it cannot add: either would alter the pose, so it is an error.
-            ObjCounts c = count_obj_records(load_file(path));
+            FileBytes bytes = load_file(path);
+            ObjCounts c = count_obj_records(bytes);
             if (c.vertices != m.vertex_count() || c.faces != m.face_count())
                 throw InputError(
                     path + ": the file has " + std::to_string(c.vertices) + " vertices and " +
@@ -218,6 +388,7 @@ Mesh read_mesh(const std::string& path) {
                     std::to_string(m.vertex_count()) + " and " + std::to_string(m.face_count()) +
                     " of them (non-manifold, duplicate or invalid faces); "
                     "export as PLY or OFF instead");
+            read_obj_appearance(bytes, path, m);
         }
         return m;
     }

@@ -131,5 +131,55 @@ TEST(AppearanceCli, PerCornerUvsSplitAndEveryCornerKeepsPositionAndUv) {
     }
 }
 
+// OBJ + MTL as Blender and MakeHuman export them: vt, f v/vt/vn corners, mtllib + usemtl,
+// Kd, d and map_Kd relative to the MTL.
+void write_obj_poses(const std::string& d, const std::string& map_kd_line) {
+    fs::create_directories(d + "/tex");
+    test::write_test_png(d + "/tex/skin.png", 2, 2, {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 0});
+    test::write_file(
+        d + "/tex/skin.mtl",
+        "# Blender MTL\nnewmtl Skin Material\nKd 0.5 0.25 1\nd 0.75\n" + map_kd_line + "\n");
+    for (int k = 0; k < 3; ++k)
+        test::write_file(d + "/pose_" + std::to_string(k) + ".obj",
+                         "mtllib tex/skin.mtl\no quad\nv 0 0 " + std::to_string(k) +
+                             "\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0.25 "
+                             "1\nvn 0 0 1\nusemtl Skin Material\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 "
+                             "3/3/1 4/4/1\n");
+}
+
+TEST(AppearanceCli, ObjWithMtlReachesTheGltf) {
+    std::string d = test::scratch_dir("look_obj");
+    write_obj_poses(d, "map_Kd skin.png");
+    auto r = run_keybake({"bake", d, "-o", d + "/out/a.gltf", "--json", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["texture"], d + "/tex/skin.png");
+    auto j = gltf_json(d + "/out/a.gltf");
+    EXPECT_EQ(j["meshes"][0]["primitives"][0]["attributes"].count("TEXCOORD_0"), 1u);
+    EXPECT_EQ(j["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"],
+              nlohmann::json::array({0.5, 0.25, 1, 0.75}));
+    EXPECT_EQ(j["materials"][0]["alphaMode"], "BLEND");
+    EXPECT_EQ(test::read_file(d + "/out/a_basecolor.png"), test::read_file(d + "/tex/skin.png"));
+    // Per-frame OBJ output keeps the corners' UVs.
+    r = run_keybake({"bake", d, "-o", d + "/f/f_%02d.obj", "--fps", "5", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::string frame = test::read_file(d + "/f/f_02.obj");
+    EXPECT_NE(frame.find("vt 0.25 1\n"), std::string::npos) << frame;
+    EXPECT_NE(test::read_file(d + "/f/f.mtl").find("map_Kd ../tex/skin.png"), std::string::npos);
+
+    // map_Kd options are refused with the line; a missing MTL is a warning.
+    std::string o = test::scratch_dir("look_obj_options");
+    write_obj_poses(o, "map_Kd -s 2 2 1 skin.png");
+    r = run_keybake({"bake", o, "-o", o + "/out/a.glb"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("skin.mtl: line 5: map_Kd option -s is not supported"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(o + "/out"));
+    fs::remove(o + "/tex/skin.mtl");
+    r = run_keybake({"bake", o, "-o", o + "/out/a.glb"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("skin.mtl: the material library cannot be read"), std::string::npos)
+        << r.err;
+}
+
 }  // namespace
 }  // namespace kb
