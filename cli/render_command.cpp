@@ -86,6 +86,7 @@ int run_render(const RenderFlags& s) {
     std::vector<std::string> paths = input_paths(s.inputs, s.ext, {s.output, s.contact_sheet});
     std::vector<std::string> warnings;
     PoseSet poses = load_poses(paths, pool, warnings);
+    choose_texture(poses, "", s.no_texture, warnings);
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
     const int64_t count = timeline.frame_count();
     fit_render_to_poses(job, s, poses, timeline);
@@ -193,6 +194,8 @@ Command add_render_command(CLI::App& app) {
     cmd->add_flag("--skip-existing", s->skip_existing,
                   "One image per frame: keep the frame images already there (complete: writes "
                   "are atomic) and render only the missing ones");
+    cmd->add_flag("--no-texture", s->no_texture,
+                  "Plain shading: do not draw the texture the poses name");
     cmd->add_flag("--dry-run", s->dry_run,
                   "Print the keyframes with their times, the frames and the output names; write "
                   "nothing (with --json: as JSON)");

@@ -23,6 +23,7 @@ struct RenderFlags {
     bool json = false, quiet = false;
     bool dry_run = false;        // print what would be read and written, write nothing
     bool skip_existing = false;  // keep frame images already there, render only the others
+    bool no_texture = false;     // plain shading: neither texture coordinates nor texture
 
     int width = 1280, height = 720, samples = 4;
     std::string background = "#33373d";

@@ -16,15 +16,18 @@ const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec4 a_color;
+layout(location = 3) in vec2 a_uv;
 uniform mat4 u_mvp;
 uniform mat4 u_view;
 out vec3 v_position;
 out vec3 v_normal;
 out vec3 v_color;
+out vec2 v_uv;
 void main() {
     v_position = (u_view * vec4(a_position, 1.0)).xyz;
     v_normal = mat3(u_view) * a_normal;
     v_color = a_color.rgb;
+    v_uv = vec2(a_uv.x, 1.0 - a_uv.y);  // the image's top row is t = 0
     gl_Position = u_mvp * vec4(a_position, 1.0);
 }
 )";
@@ -36,6 +39,9 @@ const char* kFragmentShader = R"(#version 330 core
 in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_color;
+in vec2 v_uv;
+uniform sampler2D u_texture;  // sRGB: texture() returns linear light
+uniform int u_textured;
 uniform int u_flat;
 uniform int u_mode;
 uniform vec3 u_up;
@@ -56,6 +62,7 @@ void main() {
         if (!gl_FrontFacing) N = -N;
     }
     vec3 albedo = pow(clamp(v_color, 0.0, 1.0), vec3(2.2));
+    if (u_textured == 1) albedo *= texture(u_texture, v_uv).rgb;
     vec3 key = normalize(vec3(-0.45, 0.62, 0.64));
     vec3 fill = normalize(vec3(0.75, 0.05, 0.45));
     vec3 rim = normalize(vec3(0.15, 0.55, -0.82));
@@ -126,10 +133,12 @@ GlScene::GlScene(const GlContext& context, size_t vertex_count,
     u_mode_ = glGetUniformLocation(program_, "u_mode");
     u_up_ = glGetUniformLocation(program_, "u_up");
     u_wire_ = glGetUniformLocation(program_, "u_wire");
+    u_textured_ = glGetUniformLocation(program_, "u_textured");
+    u_texture_ = glGetUniformLocation(program_, "u_texture");
 
     glGenVertexArrays(1, &vao_);
     glBindVertexArray(vao_);
-    glGenBuffers(5, buffers_);
+    glGenBuffers(6, buffers_);
     const int widths[3] = {3, 3, 4};
     for (int a = 0; a < 3; ++a) {
         glBindBuffer(GL_ARRAY_BUFFER, buffers_[a]);
@@ -193,9 +202,32 @@ GlScene::~GlScene() {
     glDeleteFramebuffers(1, &fbo_);
     if (resolve_fbo_) glDeleteFramebuffers(1, &resolve_fbo_);
     glDeleteRenderbuffers(3, renderbuffers_);
-    glDeleteBuffers(5, buffers_);
+    glDeleteBuffers(6, buffers_);
+    if (texture_) glDeleteTextures(1, &texture_);
     glDeleteVertexArrays(1, &vao_);
     glDeleteProgram(program_);
+}
+
+void GlScene::set_texture(const float* uvs, const Image& image) {
+    glBindVertexArray(vao_);
+    glBindBuffer(GL_ARRAY_BUFFER, buffers_[5]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertex_count_ * 2 * sizeof(float)), uvs,
+                 GL_STATIC_DRAW);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(3);
+    glBindVertexArray(0);
+    if (!texture_) glGenTextures(1, &texture_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const bool rgba = image.channels == 4;
+    glTexImage2D(GL_TEXTURE_2D, 0, rgba ? GL_SRGB8_ALPHA8 : GL_SRGB8, image.width, image.height, 0,
+                 rgba ? GL_RGBA : GL_RGB, GL_UNSIGNED_BYTE, image.pixels.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
 }
 
 void GlScene::draw(const float* positions, const float* normals, const float* colors,
@@ -242,6 +274,12 @@ void GlScene::draw(const float* positions, const float* normals, const float* co
     glUniform1i(u_mode_, 0);
     glUniform3f(u_up_, float(camera.up[0]), float(camera.up[1]), float(camera.up[2]));
     glUniform3f(u_wire_, style.wire[0], style.wire[1], style.wire[2]);
+    glUniform1i(u_textured_, texture_ ? 1 : 0);
+    glUniform1i(u_texture_, 0);
+    if (texture_) {
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, texture_);
+    }
 
     if (style.wireframe) {
         // Surface pushed back a little so the edges drawn on it win the depth test.

@@ -39,6 +39,11 @@ public:
 
     // positions, normals: #V by 3 (normals unused when style.flat); colors: #V by 4 in
     // [0, 1], or null for the clay colour.
+    // Draws with a base colour texture from now on: `uvs` #V by 2 (v up, as the pose files
+    // have them), `image` RGBA8 or RGB8, top row first. Uploaded once as an sRGB texture with
+    // mipmaps (sampling decodes to linear light), multiplied with the vertex colours.
+    void set_texture(const float* uvs, const Image& image);
+
     void draw(const float* positions, const float* normals, const float* colors,
               const Camera& camera, const DrawStyle& style);
     // The last draw as RGBA, top row first. With a transparent background the colours are
@@ -46,7 +51,9 @@ public:
     void read(Image& image, bool transparent);
 
 private:
-    unsigned program_ = 0, vao_ = 0, buffers_[5] = {};  // positions normals colors tris edges
+    unsigned program_ = 0, vao_ = 0, buffers_[6] = {};  // positions normals colors tris edges uvs
+    unsigned texture_ = 0;
+    int u_textured_ = -1, u_texture_ = -1;
     unsigned fbo_ = 0, resolve_fbo_ = 0, renderbuffers_[3] = {};
     int width_, height_, samples_ = 1;
     size_t vertex_count_, triangle_indices_, culled_indices_, edge_indices_;

@@ -14,6 +14,7 @@ RenderMesh prepare_render_mesh(const PoseSet& poses, bool cull) {
     m.triangles = triangulate(poses.positions[0].data(), m.vertex_count, poses.face_offsets,
                               poses.face_indices);
     m.edges = polygon_edges(poses.face_offsets, poses.face_indices);
+    m.uvs = poses.uvs;
     if (!cull || m.triangles.empty()) return m;
     // Closed parts first, each group in its original order.
     std::vector<bool> closed =
@@ -116,6 +117,8 @@ MeshRenderer::MeshRenderer(GlThread& gl, const RenderMesh& mesh, int width, int 
         scene_ =
             std::make_unique<GlScene>(gl_.context(), mesh_.vertex_count, mesh_.triangles,
                                       mesh_.edges, width, height, samples, mesh_.closed_triangles);
+        if (!mesh_.uvs.empty() && !mesh_.texture.pixels.empty())
+            scene_->set_texture(mesh_.uvs.data(), mesh_.texture);
         samples_ = scene_->samples();
     });
 }

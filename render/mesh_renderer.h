@@ -26,6 +26,11 @@ struct RenderMesh {
     // they are drawn with back faces culled, which llvmpipe rasterises in ~60 % of the time
     // for the same image. The rest (open or inside-out parts) are drawn two-sided.
     size_t closed_triangles = 0;
+    // Texture coordinates (#V by 2, v up as in the pose files) and the base colour texture
+    // (RGBA8, top row first) when the character has them: drawn multiplied with the vertex
+    // colours (docs/appearance.md). Empty: plain shading.
+    std::vector<float> uvs;
+    Image texture;
 };
 // cull: false draws every triangle two-sided (closed_triangles = 0).
 RenderMesh prepare_render_mesh(const PoseSet& poses, bool cull = true);

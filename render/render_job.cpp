@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "render/frame_encoders.h"
 #include "render/gl_thread.h"
+#include "render/image_files.h"
 #include "render/render_sink.h"
 
 namespace kb {
@@ -74,6 +75,27 @@ RenderReport run_render_job(const RenderJob& job) {
         };
 
     RenderMesh mesh = prepare_render_mesh(poses);
+    // The base colour texture (checked by the command: a PNG or JPEG within the limits),
+    // decoded once and uploaded once; a texture that does not decode is a warning.
+    if (!mesh.uvs.empty() && !poses.texture.empty()) {
+        try {
+            Image image = read_image(poses.texture);
+            if (image.channels != 3 && image.channels != 4) {  // grey (+ alpha): to RGBA
+                Image rgba(image.width, image.height, 4);
+                for (size_t i = 0; i < size_t(image.width) * size_t(image.height); ++i) {
+                    const uint8_t* p = image.pixels.data() + i * size_t(image.channels);
+                    uint8_t* q = rgba.pixels.data() + 4 * i;
+                    q[0] = q[1] = q[2] = p[0];
+                    q[3] = image.channels == 2 ? p[1] : 255;
+                }
+                image = std::move(rgba);
+            }
+            mesh.texture = std::move(image);
+        } catch (const std::exception& e) {
+            report.warnings.push_back(std::string(e.what()) +
+                                      ": the texture does not decode; rendered without it");
+        }
+    }
     report.triangles = mesh.triangles.size() / 3;
     if (mesh.triangles.empty())
         report.warnings.push_back("the poses have no faces: nothing to draw");

@@ -313,6 +313,42 @@ TEST(RenderCommand, VertexColoursWhenPresentClayOtherwise) {
     EXPECT_TRUE(red);
 }
 
+// A textured quad facing the camera shows its texture's four colours in the right corners
+// (red top left, green top right, blue bottom left, yellow bottom right: the image as
+// stored, v up in the UVs); --no-texture draws it plain.
+TEST(RenderCommand, TexturedQuadShowsItsTextureInTheRightCorners) {
+    std::string d = test::write_textured_quad_poses(test::scratch_dir("render_textured"));
+    std::string out = test::scratch_dir("render_textured_out");
+    render_ok({d + "/quad_0.ply", "-o", out + "/t.png", "--width", "200", "--height", "200",
+               "--elevation", "0", "--samples", "1", "--background", "transparent"});
+    render_ok({d + "/quad_0.ply", "-o", out + "/plain.png", "--width", "200", "--height", "200",
+               "--elevation", "0", "--samples", "1", "--background", "transparent",
+               "--no-texture"});
+    Image t = read_image(out + "/t.png"), plain = read_image(out + "/plain.png");
+    // The quad's extent in the image: the opaque pixels.
+    int x0 = t.width, x1 = -1, y0 = t.height, y1 = -1;
+    for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x < t.width; ++x)
+            if (t.at(x, y)[3] == 255) {
+                x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y),
+                y1 = std::max(y1, y);
+            }
+    ASSERT_GT(x1 - x0, 50);
+    // The texel centres (u, v = 1/4, 3/4): each texel's own colour, lit.
+    auto dominant = [&](const Image& im, double fx, double fy) {
+        const uint8_t* p = im.at(x0 + int(fx * (x1 - x0)), y0 + int(fy * (y1 - y0)));
+        int best = p[0] >= p[1] && p[0] >= p[2] ? 0 : p[1] >= p[2] ? 1 : 2;
+        bool yellow = p[0] > 2 * p[2] && p[1] > 2 * p[2];
+        return yellow ? 3 : best;
+    };
+    EXPECT_EQ(dominant(t, 0.25, 0.25), 0);  // red, top left
+    EXPECT_EQ(dominant(t, 0.75, 0.25), 1);  // green, top right
+    EXPECT_EQ(dominant(t, 0.25, 0.75), 2);  // blue, bottom left
+    EXPECT_EQ(dominant(t, 0.75, 0.75), 3);  // yellow, bottom right
+    EXPECT_GT(saturation(t), 60);
+    EXPECT_LT(saturation(plain), 30);  // clay
+}
+
 TEST(RenderCommand, ContactSheetHasOneLabelledCellPerKeyframe) {
     std::string out = test::scratch_dir("render_sheet");
     auto j = render_ok({clay_dir(), "--contact-sheet", out + "/sheet.png", "--sheet-cell", "80x100",
