@@ -39,12 +39,18 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
         size_t vertices;
         int frames;
         const char* name;
+        bool textured;
     };
-    const Size sizes[] = {{20000, options.quick ? 20 : 60, "40k"},
-                          {200000, options.quick ? 8 : 20, "400k"}};
+    const Size sizes[] = {{20000, options.quick ? 20 : 60, "40k", false},
+                          {20000, options.quick ? 20 : 60, "40k", true},
+                          {200000, options.quick ? 8 : 20, "400k", false}};
+    // The figure's generated 1024 x 1024 texture, for the textured row.
+    Image texture(1024, 1024, 3);
+    texture.pixels = make_figure_texture(1024);
     for (const Size& size : sizes) {
         FigureOptions fo;
         fo.target_vertices = size.vertices;
+        fo.uvs = size.textured;
         std::vector<Mesh> meshes = make_figure_poses(fo);
         PoseSet poses;
         for (size_t k = 0; k < meshes.size(); ++k) {
@@ -56,6 +62,7 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
         job.backend = backend.get();
         job.frames = size.frames;
         job.dir = options.dir + "/render";
+        if (size.textured) job.texture = &texture;
         RenderBenchResult r;
         try {
             run(render_bench_abi(), job, r);
@@ -65,7 +72,8 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
             return;
         }
         BenchRow row;
-        row.name = std::string("render ") + size.name + " triangles 1280x720 + PNG";
+        row.name = std::string("render ") + size.name + " triangles 1280x720 + PNG" +
+                   (size.textured ? ", textured" : "");
         row.value = r.pipeline_fps;
         row.unit = "frames/s";
         row.limit = r.bare_fps;
@@ -74,11 +82,14 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
         char note[160];
         std::snprintf(note, sizeof note, "%zu triangles, %d samples, %d frames%s", r.triangles,
                       r.samples, job.frames,
-                      size.vertices == 20000 ? "; target >= 30 frames/s here" : "");
+                      size.vertices == 20000 ? (size.textured ? "; 1024^2 sRGB texture, mipmapped; "
+                                                                "target >= 30 frames/s here"
+                                                              : "; target >= 30 frames/s here")
+                                             : "");
         row.note = note;
         rows.push_back(row);
 
-        if (size.vertices == 20000) {
+        if (size.vertices == 20000 && !size.textured) {
             BenchRow png;
             png.name = "PNG encode 1280x720 RGB";
             png.value = double(r.pixel_bytes) / r.png_seconds * 1e-6;

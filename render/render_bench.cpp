@@ -21,6 +21,7 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
     RenderBenchResult result;
     RenderMesh mesh = prepare_render_mesh(poses);
     result.triangles = mesh.triangles.size() / 3;
+    if (job.texture && !mesh.uvs.empty()) mesh.texture = *job.texture;
 
     // The animation stretched over job.frames frames at 30 fps, framed once on all of them.
     Timeline timeline =
@@ -42,6 +43,7 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
         result.gl_renderer = context.renderer();
         GlScene scene(context, mesh.vertex_count, mesh.triangles, mesh.edges, job.width, job.height,
                       job.samples, mesh.closed_triangles);
+        if (!mesh.texture.pixels.empty()) scene.set_texture(mesh.uvs.data(), mesh.texture);
         result.samples = scene.samples();
         std::vector<std::vector<float>> normals;
         for (const auto& p : poses.positions)

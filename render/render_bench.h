@@ -8,6 +8,7 @@
 
 #include "core/backend.h"
 #include "core/pose_set.h"
+#include "render/image.h"
 #include "render/image_files.h"
 
 namespace kb {
@@ -18,6 +19,8 @@ struct RenderBenchJob {
     int frames = 60;             // per loop
     int width = 1280, height = 720, samples = 4;
     PngSettings png;  // the pipeline's and the encode row's settings
+    // Set (with UVs in the poses): both loops draw it, as a textured `keybake render` does.
+    const Image* texture = nullptr;
     std::string dir;  // the pipeline's PNG files go here (removed after)
 };
 

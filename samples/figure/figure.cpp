@@ -630,6 +630,18 @@ std::vector<kb::Mesh> make_figure_poses(const FigureOptions& options) {
     Writer writer{rest, spans};
     for (size_t i = 0; i < parts.size(); ++i) write_part(parts[i], layouts[i], writer);
 
+    if (options.uvs) {  // from the rest pose, before any skinning: the same in every pose
+        rest.uvs.resize(2 * vertices);
+        const double height = 1.8;
+        for (size_t v = 0; v < vertices; ++v) {
+            const float* p = &rest.positions[3 * v];
+            rest.uvs[2 * v] =
+                float(std::atan2(double(p[0]), -double(p[2])) / (2 * std::numbers::pi) + 0.5);
+            rest.uvs[2 * v + 1] =
+                float(std::clamp((double(p[1]) - writer.min_y) / height, 0.0, 1.0));
+        }
+    }
+
     // Output space: feet of the rest pose on the ground, then Y or Z up.
     Affine output{Mat3{}, {0, -double(writer.min_y), 0}};
     if (options.z_up) output = Affine{Mat3{{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}}, {}} * output;
@@ -643,6 +655,7 @@ std::vector<kb::Mesh> make_figure_poses(const FigureOptions& options) {
         if (k > 0) {
             mesh.positions.resize(rest.positions.size());
             mesh.colors = rest.colors;
+            mesh.uvs = rest.uvs;
             mesh.face_offsets = rest.face_offsets;
             mesh.face_indices = rest.face_indices;
         }
@@ -663,6 +676,23 @@ std::vector<kb::Mesh> make_figure_poses(const FigureOptions& options) {
     for (std::thread& t : pool) t.join();
     make_pose(0);
     return poses;
+}
+
+std::vector<uint8_t> make_figure_texture(int size) {
+    std::vector<uint8_t> rgb(size_t(size) * size_t(size) * 3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const double u = (x + 0.5) / size, v = 1.0 - (y + 0.5) / size;
+            const bool dark = ((x * 16 / size) + (y * 16 / size)) % 2 == 1;
+            const double h = 6.0 * u, level = (dark ? 0.55 : 0.95) * (0.6 + 0.4 * v);
+            const double rgb_hue[3] = {std::clamp(std::fabs(h - 3.0) - 1.0, 0.0, 1.0),
+                                       std::clamp(2.0 - std::fabs(h - 2.0), 0.0, 1.0),
+                                       std::clamp(2.0 - std::fabs(h - 4.0), 0.0, 1.0)};
+            uint8_t* px = &rgb[(size_t(y) * size_t(size) + size_t(x)) * 3];
+            for (int c = 0; c < 3; ++c)
+                px[c] = uint8_t(std::lround(255.0 * level * (0.35 + 0.65 * rgb_hue[c])));
+        }
+    return rgb;
 }
 
 PoseSet make_figure_pose_set(const FigureOptions& options) {
