@@ -49,3 +49,13 @@ target_compile_definitions(keybake_gpu_tests PRIVATE
 add_dependencies(keybake_gpu_tests keybake)
 gtest_discover_tests(keybake_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK gpu)
 
+# docs/farm.md's Slurm job array (scripts/farm-array.sbatch) on a real single-node Slurm
+# (scripts/slurm-local.sh): the array, one element cancelled while it runs, then resumed with
+# --skip-existing, each time compared byte for byte with one whole bake. Skips (77) where
+# Slurm cannot run: not root, slurm-wlm/munge missing, the daemons not starting; and under a
+# sanitizer build (scripts/ci-hardening.sh), where it would repeat the release build's run.
+add_test(NAME SlurmFarm.ArrayCancelResume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_farm_test.sh
+                 $<TARGET_FILE:keybake> $<TARGET_FILE:keybake-make-sample>)
+set_tests_properties(SlurmFarm.ArrayCancelResume PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 240 RESOURCE_LOCK slurm)
