@@ -64,6 +64,22 @@ TEST(AppearanceCli, TextureProblemsWarnOrFailAsTheyShould) {
     r = run_keybake({"bake", d, "-o", d + "/o2/a.glb", "--texture", d + "/huge.png"});
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("outside the 1 to 16384 x 16384"), std::string::npos) << r.err;
+    // A truncated PNG and a JPEG with no frame header: exit 2 with --texture, a warning when
+    // the poses name them; nothing decoded, small.
+    test::write_file(d + "/truncated.png", huge.substr(0, 12));
+    test::write_file(d + "/broken.jpg", std::string("\xff\xd8\xff\xe0\x00\x04ab\xff\xda", 11));
+    for (const char* bad : {"/truncated.png", "/broken.jpg"}) {
+        r = run_keybake({"bake", d, "-o", d + "/o2/a.glb", "--texture", d + bad});
+        EXPECT_EQ(r.code, 2) << bad << r.err;
+        EXPECT_LT(r.max_rss_kib, 100 * 1024);
+        EXPECT_FALSE(fs::exists(d + "/o2"));
+    }
+    EXPECT_NE(run_keybake({"bake", d, "-o", d + "/o2/a.glb", "--texture", d + "/truncated.png"})
+                  .err.find("truncated PNG header"),
+              std::string::npos);
+    EXPECT_NE(run_keybake({"bake", d, "-o", d + "/o2/a.glb", "--texture", d + "/broken.jpg"})
+                  .err.find("corrupt JPEG"),
+              std::string::npos);
     // --texture gives one; --no-texture drops coordinates and texture.
     r = run_keybake({"bake", d, "-o", d + "/o3/a.gltf", "--texture", d + "/elsewhere.png", "-q"});
     ASSERT_EQ(r.code, 0) << r.err;

@@ -343,6 +343,52 @@ std::vector<Refused> ply_cases() {
                      "",
                      {"header line 4", "unknown header line \"\\x00\\x00\\x00\""}});
     }
+    // Appearance (docs/appearance.md): texture coordinates and MeshLab's per-corner lists.
+    const std::string tri_faces = "element face 1\nproperty list uchar int vertex_indices\n";
+    v.push_back({"uv_not_finite",
+                 "p.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                     "property float s\nproperty float t\n" + tri_faces +
+                     "end_header\n0 0 0 0 0\n1 0 0 nan 0\n0 1 0 0 1\n3 0 1 2\n",
+                 "",
+                 {"line 13", "vertex 1", "property \"s\""}});
+    {
+        std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n" + xyz +
+                          "property float u\nproperty float v\n" + tri_faces + "end_header\n";
+        for (int i = 0; i < 3; ++i) {
+            for (float c : {float(i & 1), float(i >> 1), 0.0f}) put_le(bin, c);
+            put_le(bin, 0.5f);
+            put_le(bin, i == 2 ? INFINITY : 0.5f);
+        }
+        bin += '\3';
+        for (int32_t k : {0, 1, 2}) put_le(bin, k);
+        v.push_back({"uv_infinite_binary", "p.ply", bin, "", {"vertex 2", "property \"v\""}});
+    }
+    const std::string corner_faces =
+        "element face 1\nproperty list uchar int vertex_indices\n"
+        "property list uchar float texcoord\n";
+    v.push_back({"texcoord_list_wrong_length",
+                 "p.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz + corner_faces +
+                     "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n",
+                 "",
+                 {"face 0", "texcoord list of 4 values, expected 2 x 3 corners"}});
+    v.push_back({"texcoord_list_huge_length",
+                 "p.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                     "element face 1\nproperty list uchar int vertex_indices\n"
+                     "property list int float texcoord\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                     "3 0 1 2 2000000000 0 0\n",
+                 "",
+                 {"face 0", "texcoord list of 2000000000 values"}});
+    v.push_back({"texnumber_out_of_range",
+                 "p.ply",
+                 "ply\nformat ascii 1.0\ncomment TextureFile a.png\nelement vertex 3\n" + xyz +
+                     corner_faces +
+                     "property int texnumber\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                     "3 0 1 2 6 0 0 1 0 0 1 7\n",
+                 "",
+                 {"face 0", "texnumber 7 out of range (1 TextureFile comments)"}});
     return v;
 }
 
