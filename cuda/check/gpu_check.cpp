@@ -99,6 +99,7 @@ PoseSet figure_poses(int keyframes, size_t vertices) {
     return make_figure_pose_set(o);
 }
 
+#ifdef KEYBAKE_HAS_CUDA
 // Three poses of m random vertices, no faces to speak of: for timing at 10M, where the figure
 // would take longer to build than the measurement.
 PoseSet random_poses(size_t m) {
@@ -115,6 +116,7 @@ PoseSet random_poses(size_t m) {
     }
     return set;
 }
+#endif
 
 // The frames checked: every `step`-th of the 30 fps timeline, the last one included.
 std::vector<int64_t> frames_of(const Timeline& timeline, int64_t step) {

@@ -123,7 +123,9 @@ TEST(FrameMeshes, TextureCoordinatesAndTheTextureSurvive) {
             Mesh back = read_mesh(dir + "/f/f_2" + ext);
             EXPECT_EQ(back.uvs, set.uvs) << ext << ascii;
             EXPECT_EQ(back.positions.size(), 15u);
-            if (std::string(ext) == ".ply") EXPECT_EQ(back.texture, "../tex/skin.png");
+            if (std::string(ext) == ".ply") {
+                EXPECT_EQ(back.texture, "../tex/skin.png");
+            }
             EXPECT_TRUE(back.has_colors()) << ext;
         }
     auto obj = make_frame_mesh_writer(parse_frame_pattern(dir + "/o/frame_%02d.obj"), "",
