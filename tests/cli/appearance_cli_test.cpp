@@ -67,7 +67,9 @@ TEST(AppearanceCli, TextureProblemsWarnOrFailAsTheyShould) {
     // A truncated PNG and a JPEG with no frame header: exit 2 with --texture, a warning when
     // the poses name them; nothing decoded, small.
     test::write_file(d + "/truncated.png", huge.substr(0, 12));
-    test::write_file(d + "/broken.jpg", std::string("\xff\xd8\xff\xe0\x00\x04" "ab\xff\xda", 11));
+    test::write_file(d + "/broken.jpg", std::string("\xff\xd8\xff\xe0\x00\x04"
+                                                    "ab\xff\xda",
+                                                    11));
     for (const char* bad : {"/truncated.png", "/broken.jpg"}) {
         r = run_keybake({"bake", d, "-o", d + "/o2/a.glb", "--texture", d + bad});
         EXPECT_EQ(r.code, 2) << bad << r.err;
