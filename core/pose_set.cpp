@@ -7,6 +7,35 @@
 
 namespace kb {
 
+namespace {
+
+// Texture coordinates are static like the faces: `got` (pose `name`) must equal `want` (pose
+// `first`) within 1e-6, else InputError naming the first `element` (vertex, face corner)
+// that differs. `kind`: "" or "per-corner ".
+void check_same_uvs(const std::vector<float>& got, const std::vector<float>& want,
+                    const std::string& kind, const char* element, const std::string& name,
+                    const std::string& first) {
+    if (got.empty() != want.empty())
+        throw InputError(name +
+                         (want.empty()
+                              ? ": has " + kind + "texture coordinates, " + first + " has none"
+                              : ": no " + kind + "texture coordinates, " + first + " has them") +
+                         " (all poses must share them, as they share faces)");
+    for (size_t i = 0; i < got.size(); ++i)
+        if (!(std::fabs(got[i] - want[i]) <= 1e-6f)) {
+            const size_t k = i / 2;
+            char text[200];
+            std::snprintf(
+                text, sizeof text,
+                ": texture coordinates of %s %zu (%.9g, %.9g) differ from (%.9g, %.9g) in ",
+                element, k, double(got[2 * k]), double(got[2 * k + 1]), double(want[2 * k]),
+                double(want[2 * k + 1]));
+            throw InputError(name + text + first + " (all poses must share them)");
+        }
+}
+
+}  // namespace
+
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
     if (set.positions.empty()) {
         set.names.push_back(name);
@@ -35,40 +64,8 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
         throw InputError(name + ": " + diff + " from " + first +
                          " (all poses must share vertices and faces)");
 
-    if (mesh.has_uvs() != set.has_uvs())
-        throw InputError(name +
-                         (mesh.has_uvs() ? ": has texture coordinates, " + first + " has none"
-                                         : ": no texture coordinates, " + first + " has them") +
-                         " (all poses must share them, as they share faces)");
-    for (size_t i = 0; i < mesh.uvs.size(); ++i)
-        if (!(std::fabs(mesh.uvs[i] - set.uvs[i]) <= 1e-6f)) {
-            const size_t v = i / 2;
-            char text[200];
-            std::snprintf(text, sizeof text,
-                          ": texture coordinates of vertex %zu (%.9g, %.9g) differ from (%.9g, "
-                          "%.9g) in ",
-                          v, double(mesh.uvs[2 * v]), double(mesh.uvs[2 * v + 1]),
-                          double(set.uvs[2 * v]), double(set.uvs[2 * v + 1]));
-            throw InputError(name + text + first + " (all poses must share them)");
-        }
-
-    if (mesh.corner_uvs.empty() != set.corner_uvs.empty())
-        throw InputError(name +
-                         (set.corner_uvs.empty()
-                              ? ": has per-corner texture coordinates, " + first + " has none"
-                              : ": no per-corner texture coordinates, " + first + " has them") +
-                         " (all poses must share them, as they share faces)");
-    for (size_t i = 0; i < mesh.corner_uvs.size(); ++i)
-        if (!(std::fabs(mesh.corner_uvs[i] - set.corner_uvs[i]) <= 1e-6f)) {
-            const size_t c = i / 2;
-            char text[200];
-            std::snprintf(text, sizeof text,
-                          ": texture coordinates of face corner %zu (%.9g, %.9g) differ from "
-                          "(%.9g, %.9g) in ",
-                          c, double(mesh.corner_uvs[2 * c]), double(mesh.corner_uvs[2 * c + 1]),
-                          double(set.corner_uvs[2 * c]), double(set.corner_uvs[2 * c + 1]));
-            throw InputError(name + text + first + " (all poses must share them)");
-        }
+    check_same_uvs(mesh.uvs, set.uvs, "", "vertex", name, first);
+    check_same_uvs(mesh.corner_uvs, set.corner_uvs, "per-corner ", "face corner", name, first);
 
     // colors.size() == index exactly while every pose so far had colours.
     std::string warning;
