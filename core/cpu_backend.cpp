@@ -29,15 +29,14 @@ public:
     }
 
 private:
-    void blend_arrays(const std::vector<std::vector<float>>& arrays,
-                      const std::vector<KeyWeight>& weights, float* out) {
+    void blend_arrays(const KeyArrays& arrays, const std::vector<KeyWeight>& weights, float* out) {
         keys_.clear();
         w_.clear();
         for (const KeyWeight& kw : weights) {
             keys_.push_back(arrays[kw.key].data());
             w_.push_back(float(kw.weight));
         }
-        size_t n = arrays[0].size();
+        size_t n = arrays.length();
         // Chunks of at least 64k floats (256 KiB) so small meshes do not pay for threads.
         size_t chunk = std::max<size_t>(size_t(1) << 16, n / size_t(4 * pool_.thread_count()) + 1);
         chunk = (chunk + 15) & ~size_t(15);

@@ -39,8 +39,8 @@ void check_same_uvs(const std::vector<float>& got, const std::vector<float>& wan
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
     if (set.positions.empty()) {
         set.names.push_back(name);
-        set.positions.push_back(std::move(mesh.positions));
-        if (mesh.has_colors()) set.colors.push_back(std::move(mesh.colors));
+        set.positions.push_back(mesh.positions);
+        if (mesh.has_colors()) set.colors.push_back(mesh.colors);
         set.uvs = std::move(mesh.uvs);
         set.corner_uvs = std::move(mesh.corner_uvs);
         set.texture = std::move(mesh.texture);
@@ -72,15 +72,15 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
     size_t index = set.positions.size();
     bool every_pose_had_colors = set.colors.size() == index;
     if (every_pose_had_colors && mesh.has_colors()) {
-        set.colors.push_back(std::move(mesh.colors));
+        set.colors.push_back(mesh.colors);
     } else if (every_pose_had_colors) {
-        set.colors.resize(1);
+        set.colors.truncate(1);
         warning = name + ": no vertex colours; using " + first + "'s colours for every frame";
     } else if (mesh.has_colors() && set.colors.empty()) {
         warning = name + ": vertex colours ignored (" + first + " has none)";
     }
     set.names.push_back(name);
-    set.positions.push_back(std::move(mesh.positions));
+    set.positions.push_back(mesh.positions);
     return warning;
 }
 
@@ -117,13 +117,18 @@ void split_corner_uvs(PoseSet& set) {
         set.face_indices[c] = at;
     }
     // The added vertices copy their originals in every pose.
-    for (auto* arrays : {&set.positions, &set.colors}) {
+    for (KeyArrays* arrays : {&set.positions, &set.colors}) {
         const size_t n = arrays == &set.positions ? 3 : 4;
-        for (std::vector<float>& a : *arrays) {
-            a.reserve(a.size() + n * sources.size());
+        KeyArrays split;
+        split.reserve(arrays->size(), arrays->length() + n * sources.size());
+        std::vector<float> a;
+        for (std::span<const float> key : *arrays) {
+            a.assign(key.begin(), key.end());
             for (uint32_t v : sources)
                 for (size_t k = 0; k < n; ++k) a.push_back(a[n * v + k]);
+            split.push_back(a);
         }
+        *arrays = std::move(split);
     }
     set.uvs = std::move(uvs);
     set.corner_uvs.clear();

@@ -4,16 +4,17 @@
 #include <string>
 #include <vector>
 
+#include "core/key_arrays.h"
 #include "core/mesh.h"
 
 namespace kb {
 
 struct PoseSet {
-    std::vector<std::string> names;             // one per keyframe (the input paths)
-    std::vector<std::vector<float>> positions;  // one #V by 3 array per keyframe
+    std::vector<std::string> names;  // one per keyframe (the input paths)
+    KeyArrays positions;             // one #V by 3 array per keyframe, in one block
     // Colours: one #V by 4 array per keyframe when every pose has them (blended), one array
     // (pose 0's, used for every frame) when only some do, or none.
-    std::vector<std::vector<float>> colors;
+    KeyArrays colors;
     std::vector<uint32_t> face_offsets;  // shared faces, CSR as in Mesh
     std::vector<uint32_t> face_indices;
     // Texture coordinates, static like the faces: pose 0's (#V by 2, v up as in the files),
@@ -31,7 +32,7 @@ struct PoseSet {
     std::vector<float> base_color;  // pose 0's material colour, RGBA; empty for none
 
     size_t keyframe_count() const { return positions.size(); }
-    size_t vertex_count() const { return positions.empty() ? 0 : positions[0].size() / 3; }
+    size_t vertex_count() const { return positions.length() / 3; }
     size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
     bool has_colors() const { return !colors.empty(); }
     bool blends_colors() const { return colors.size() > 1; }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -135,7 +136,7 @@ struct CudaBackend::Impl {
         return false;
     }
 
-    void upload(float* device, const std::vector<float>& host) {
+    void upload(float* device, std::span<const float> host) {
         check(cudaMemcpy(device, host.data(), host.size() * sizeof(float), cudaMemcpyHostToDevice),
               "uploading a keyframe (cudaMemcpy)");
         transfers.keyframe_bytes += host.size() * sizeof(float);

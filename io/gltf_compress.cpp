@@ -183,7 +183,7 @@ CompressedAccessor MeshCompressor::normal_deltas(const float* normals) const {
     return a;
 }
 
-CompressedAccessor MeshCompressor::colors(const std::vector<float>& rgba) {
+CompressedAccessor MeshCompressor::colors(std::span<const float> rgba) {
     std::vector<uint8_t> bytes(rgba.size());
     for (size_t i = 0; i < rgba.size(); ++i)
         bytes[i] = uint8_t(std::lround(std::clamp(double(rgba[i]), 0.0, 1.0) * 255.0));

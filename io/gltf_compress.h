@@ -5,6 +5,7 @@
 // (EXT_meshopt_compression). The glTF writer lays the results out.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace kb {
@@ -82,7 +83,7 @@ public:
     // exactly 0 where a normal does not change, which the vertex codec stores in almost nothing.
     CompressedAccessor normal_deltas(const float* normals) const;
     // #V by 4 colours in [0, 1] as UNSIGNED_BYTE normalized.
-    static CompressedAccessor colors(const std::vector<float>& rgba);
+    static CompressedAccessor colors(std::span<const float> rgba);
     // Triangle list indices: UNSIGNED_SHORT when every index + 1 fits, else UNSIGNED_INT.
     static CompressedAccessor triangles(const std::vector<uint32_t>& indices);
 

@@ -50,7 +50,7 @@ void store(const float* in, float* out, bool z_up) {
 }
 
 // #V by 3 values of one keyframe as stored.
-std::vector<float> stored(const std::vector<float>& key, size_t m, bool z_up) {
+std::vector<float> stored(std::span<const float> key, size_t m, bool z_up) {
     std::vector<float> out(3 * m);
     for (size_t v = 0; v < m; ++v) store(&key[3 * v], &out[3 * v], z_up);
     return out;
@@ -113,7 +113,7 @@ void write_triangles(ViewOut& out, const std::vector<uint32_t>& triangles, int t
 }
 
 // #V by 4 colours in [0, 1] as normalized UNSIGNED_BYTE or UNSIGNED_SHORT.
-void write_colors(ViewOut& out, const std::vector<float>& colors, int type) {
+void write_colors(ViewOut& out, std::span<const float> colors, int type) {
     const double scale = type == kUnsignedByte ? 255.0 : 65535.0;
     size_t i = 0;
     write_indices(out, type, colors.size(), [&] {
@@ -323,7 +323,7 @@ private:
     // Pose 0's colours: normalized unsigned bytes when they are 8-bit values (lossless),
     // else normalized unsigned shorts.
     int add_colors() {
-        const std::vector<float>& colors = in_.poses.colors[0];
+        std::span<const float> colors = in_.poses.colors[0];
         bool bytes = std::all_of(colors.begin(), colors.end(), [](float x) {
             double s = double(x) * 255.0;
             return std::fabs(s - std::round(s)) < 1e-3;
@@ -336,7 +336,7 @@ private:
         const size_t size = component_size(a.component);
         a.view = buffers().add_view(
             4 * size * a.count, kArrayBuffer, int(4 * size),
-            [&colors, type = a.component](ViewOut& out) { write_colors(out, colors, type); });
+            [colors, type = a.component](ViewOut& out) { write_colors(out, colors, type); });
         return buffers().add_accessor(std::move(a));
     }
 

@@ -6,6 +6,7 @@
 //   io/gltf_glb       the .glb container; a .gltf is written here, with its .bin beside it
 #include "io/gltf_writer.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -175,7 +176,7 @@ private:
                  " morph targets; many engines and viewers load at most " +
                  std::to_string(kManyTargets) + " (use fewer keyframes)");
         for (size_t k = 1; k < poses.colors.size(); ++k)
-            if (poses.colors[k] != poses.colors[0]) {
+            if (!std::ranges::equal(poses.colors[k], poses.colors[0])) {
                 note(path_ + ": vertex colours change between poses; glTF morph targets do " +
                      "not carry colour portably, so the file has pose 0's colours");
                 break;

@@ -297,6 +297,10 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
             }
             std::string w = add_pose(set, std::move(meshes[i]), paths[start + i]);
             meshes[i] = Mesh();
+            if (start + i == 0) {  // one block for every pose's positions (and colours)
+                set.positions.reserve(paths.size(), set.positions.length());
+                if (set.has_colors()) set.colors.reserve(paths.size(), set.colors.length());
+            }
             if (!w.empty()) warnings.push_back(std::move(w));
         }
     }

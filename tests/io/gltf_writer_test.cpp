@@ -60,8 +60,8 @@ PoseSet grid_poses(int keyframes, uint32_t w, bool colors = false) {
 // Appends a keyframe identical to keyframe 0: a morph target that does not move at all.
 PoseSet with_still_pose(PoseSet poses) {
     Mesh m;
-    m.positions = poses.positions[0];
-    if (poses.has_colors()) m.colors = poses.colors[0];
+    m.positions.assign(poses.positions[0].begin(), poses.positions[0].end());
+    if (poses.has_colors()) m.colors.assign(poses.colors[0].begin(), poses.colors[0].end());
     m.face_offsets = poses.face_offsets;
     m.face_indices = poses.face_indices;
     add_pose(poses, std::move(m), "poses/still.ply");
@@ -576,7 +576,7 @@ TEST(GltfWriter, TargetNamesAreUnique) {
     const char* names[] = {"a/base.ply", "a/smile.ply", "b/smile.ply", "c/smile.off"};
     for (size_t k = 0; k < 4; ++k) {
         Mesh m;
-        m.positions = src.positions[k];
+        m.positions.assign(src.positions[k].begin(), src.positions[k].end());
         m.face_offsets = src.face_offsets;
         m.face_indices = src.face_indices;
         add_pose(poses, std::move(m), names[k]);

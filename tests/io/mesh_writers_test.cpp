@@ -1,6 +1,7 @@
 #include "io/mesh_writers.h"
 
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <cstring>
 #include <filesystem>
@@ -57,7 +58,7 @@ TEST_P(FrameMeshes, RoundTripThroughOurReaderWithPolygonsAndColours) {
     // Frame 2 at t = 0.2 s is keyframe 1 exactly (linear).
     Mesh m = read_mesh(dir + "/f_002" + ext);
     ASSERT_EQ(m.vertex_count(), 5u);
-    EXPECT_EQ(m.positions, set.positions[1]);
+    EXPECT_TRUE(std::ranges::equal(m.positions, set.positions[1]));
     EXPECT_EQ(m.face_offsets, set.face_offsets);
     EXPECT_EQ(m.face_indices, set.face_indices);
     if (ext != ".obj") {  // OBJ has no standard vertex colours for our reader
@@ -173,9 +174,9 @@ TEST(Pc2, HeaderAndFramesMatchTheBlend) {
     // Second sample = frame 2 = keyframe 1.
     std::vector<float> frame2(15);
     std::memcpy(frame2.data(), b.data() + 32 + 60, 60);
-    EXPECT_EQ(frame2, set.positions[1]);
+    EXPECT_TRUE(std::ranges::equal(frame2, set.positions[1]));
     Mesh rest = read_mesh(dir + "/sub/anim.ply");
-    EXPECT_EQ(rest.positions, set.positions[0]);
+    EXPECT_TRUE(std::ranges::equal(rest.positions, set.positions[0]));
     EXPECT_EQ(rest.face_indices, set.face_indices);
 }
 
