@@ -26,26 +26,23 @@ namespace kb {
 
 namespace {
 
-// --dry-run: what a run would read and write, writing nothing.
-// `time`: --time (NaN when not given).
-void print_dry_run(bool json, const PoseSet& poses, const Timeline& timeline, FrameRange range,
-                   double time, Scheme scheme, const std::vector<std::string>& outputs) {
-    if (json) {
-        nlohmann::json j = {{"dry_run", true},
-                            {"keyframes", dry_run_keyframes_json(poses, timeline)},
-                            {"frames", range.count()},
-                            {"first_frame", range.first},
-                            {"last_frame", range.last - 1},
-                            {"total_frames", timeline.frame_count()},
-                            {"fps", timeline.fps},
-                            {"scheme", scheme_name(scheme)},
-                            {"vertices", poses.vertex_count()},
-                            {"faces", poses.face_count()},
-                            {"outputs", outputs}};
-        if (!std::isnan(time)) j["time"] = time;
-        std::printf("%s\n", j.dump().c_str());
-        return;
-    }
+// --dry-run: what a run would read and write, writing nothing; prints it unless `json` (the
+// summary, returned either way). `time`: --time (NaN when not given).
+nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline, FrameRange range,
+                       double time, Scheme scheme, const std::vector<std::string>& outputs) {
+    nlohmann::json j = {{"dry_run", true},
+                        {"keyframes", dry_run_keyframes_json(poses, timeline)},
+                        {"frames", range.count()},
+                        {"first_frame", range.first},
+                        {"last_frame", range.last - 1},
+                        {"total_frames", timeline.frame_count()},
+                        {"fps", timeline.fps},
+                        {"scheme", scheme_name(scheme)},
+                        {"vertices", poses.vertex_count()},
+                        {"faces", poses.face_count()},
+                        {"outputs", outputs}};
+    if (!std::isnan(time)) j["time"] = time;
+    if (json) return j;
     print_dry_run_keyframes(poses, timeline);
     if (!std::isnan(time))
         std::printf("the pose at t=%.6g s (--time), scheme %s\n", time, scheme_name(scheme));
@@ -54,11 +51,13 @@ void print_dry_run(bool json, const PoseSet& poses, const Timeline& timeline, Fr
                     (long long)range.first, (long long)range.last - 1, (long long)range.count(),
                     (long long)timeline.frame_count(), timeline.fps, scheme_name(scheme));
     print_dry_run_outputs(outputs);
+    return j;
 }
 
-int run_bake(const BakeFlags& s) {
+}  // namespace
+
+nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks& run_hooks) {
     auto start = std::chrono::steady_clock::now();
-    install_stop_handlers();
     ThreadPool pool(s.threads);
 
     // Everything that can be checked before reading the poses is checked first.
@@ -80,11 +79,14 @@ int run_bake(const BakeFlags& s) {
         sink = plan.format->make_sink(plan.sink);
     }
 
-    std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
-    if (plan.format->companion) own.push_back(plan.format->companion(s.output));
-    std::vector<std::string> paths = input_paths(s.inputs, s.ext, own);
     std::vector<std::string> warnings;
-    PoseSet poses = load_poses(paths, pool, warnings);
+    PoseSet read;
+    if (!given_poses) {
+        std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
+        if (plan.format->companion) own.push_back(plan.format->companion(s.output));
+        read = load_poses(input_paths(s.inputs, s.ext, own), pool, warnings);
+    }
+    PoseSet& poses = given_poses ? *given_poses : read;
     choose_texture(poses, s.texture, s.no_texture, warnings);
     if (poses.keyframe_count() < 2)
         throw InputError("at least 2 keyframes are needed to bake, got " +
@@ -99,11 +101,9 @@ int run_bake(const BakeFlags& s) {
                              "or --frames F, or --time T, for one frame");
     if (plan.sink.pattern) check_frame_field_fits(*plan.sink.pattern, range.last - 1, s.output);
     double read_seconds = seconds_since(start);
-    if (s.dry_run) {
-        print_dry_run(s.json, poses, timeline, range, s.time, scheme,
-                      output_names(*plan.format, s.output, plan.sink.pattern, range));
-        return 0;
-    }
+    if (s.dry_run)
+        return dry_run(s.json, poses, timeline, range, s.time, scheme,
+                       output_names(*plan.format, s.output, plan.sink.pattern, range));
 
     // Frame files already there: kept (--skip-existing), refused (-n), or left from an
     // earlier, longer run past this animation's last frame (reported; --clean removes them).
@@ -127,8 +127,11 @@ int run_bake(const BakeFlags& s) {
     std::unique_ptr<Backend> backend = make_backend(device, poses, pool);
     Progress progress(!s.quiet && isatty(2), "baking");
     BakeHooks hooks;
-    hooks.cancel = &stop_signal();
-    hooks.progress = [&](int64_t done, int64_t total) { progress.update(done, total); };
+    hooks.cancel = run_hooks.cancel;
+    hooks.progress = [&](int64_t done, int64_t total) {
+        progress.update(done, total);
+        if (run_hooks.poll) run_hooks.poll();
+    };
 
     BakeTimings timings;
     try {
@@ -141,7 +144,7 @@ int run_bake(const BakeFlags& s) {
         timings = bake(context, *backend, *sink, hooks);
     } catch (const Cancelled& c) {
         progress.clear();
-        return report_interrupted(c.signal, sink->outputs().size());
+        throw Interrupted{c.signal, sink->outputs().size()};
     }
     progress.clear();
     warnings.insert(warnings.end(), notes.begin(), notes.end());
@@ -172,39 +175,34 @@ int run_bake(const BakeFlags& s) {
                      poses.keyframe_count(), scheme_name(scheme), backend->name().c_str(),
                      pool.thread_count(), total, s.output.c_str(),
                      kept ? (" (" + std::to_string(kept) + " already there, kept)").c_str() : "");
-    if (s.json) {
-        nlohmann::json j = {{"frames", range.count()},
-                            {"first_frame", range.first},
-                            {"total_frames", timeline.frame_count()},
-                            {"vertices", poses.vertex_count()},
-                            {"faces", poses.face_count()},
-                            {"keyframes", poses.keyframe_count()},
-                            {"inputs", poses.names},
-                            {"key_times", timeline.key_times},
-                            {"fps", timeline.fps},
-                            {"scheme", scheme_name(scheme)},
-                            {"device", backend->name()},
-                            {"device_note", device.note},
-                            {"threads", pool.thread_count()},
-                            {"outputs", sink->outputs()},
-                            {"kept_existing", kept},
-                            {"texture_coordinates", poses.has_uvs()},
-                            {"texture", poses.texture},
-                            {"stale_frames", s.clean ? 0 : stale.size()},
-                            {"cleaned", s.clean ? stale.size() : 0},
-                            {"warnings", warnings},
-                            {"seconds",
-                             {{"read", read_seconds},
-                              {"blend", timings.blend},
-                              {"write", timings.write},
-                              {"total", total}}}};
-        if (at_time) j["time"] = s.time;
-        std::printf("%s\n", j.dump().c_str());
-    }
-    return 0;
+    nlohmann::json j = {{"frames", range.count()},
+                        {"first_frame", range.first},
+                        {"total_frames", timeline.frame_count()},
+                        {"vertices", poses.vertex_count()},
+                        {"faces", poses.face_count()},
+                        {"keyframes", poses.keyframe_count()},
+                        {"inputs", poses.names},
+                        {"key_times", timeline.key_times},
+                        {"fps", timeline.fps},
+                        {"scheme", scheme_name(scheme)},
+                        {"device", backend->name()},
+                        {"device_note", device.note},
+                        {"threads", pool.thread_count()},
+                        {"outputs", sink->outputs()},
+                        {"kept_existing", kept},
+                        {"texture_coordinates", poses.has_uvs()},
+                        {"texture", poses.texture},
+                        {"stale_frames", s.clean ? 0 : stale.size()},
+                        {"cleaned", s.clean ? stale.size() : 0},
+                        {"warnings", warnings},
+                        {"seconds",
+                         {{"read", read_seconds},
+                          {"blend", timings.blend},
+                          {"write", timings.write},
+                          {"total", total}}}};
+    if (at_time) j["time"] = s.time;
+    return j;
 }
-
-}  // namespace
 
 Command add_bake_command(CLI::App& app) {
     auto s = std::make_shared<BakeFlags>();
@@ -264,7 +262,14 @@ Command add_bake_command(CLI::App& app) {
     return {cmd, [s, cmd] {
                 s->given = given_flags(*cmd);
                 s->timing.duration_given = s->given.count("--duration") > 0;
-                return run_bake(*s);
+                install_stop_handlers();
+                try {
+                    nlohmann::json j = run_bake(*s, nullptr, {&stop_signal()});
+                    if (s->json) std::printf("%s\n", j.dump().c_str());
+                } catch (const Interrupted& i) {
+                    return report_interrupted(i.signal, i.files_kept);
+                }
+                return 0;
             }};
 }
 

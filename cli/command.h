@@ -32,6 +32,27 @@ Command add_bench_command(CLI::App& app);  // cli/bench_command.cpp
 Command add_render_command(CLI::App& app);  // cli/render_command.cpp
 #endif
 
+// What a run polls while it works: `cancel` (non-zero: stop; the CLI's is stop_signal()) and
+// `poll`, called after each frame on the run's thread (Python checks Ctrl-C there and sets
+// its own `cancel`).
+struct RunHooks {
+    const std::atomic<int>* cancel = nullptr;
+    std::function<void()> poll = {};
+};
+
+// A run stopped by `cancel`: its complete outputs are kept, no partial file is left.
+struct Interrupted {
+    int signal;
+    size_t files_kept;
+};
+
+// keybake bake as a function: checks the flags, reads s.inputs (or takes `poses` when the
+// caller has them: Python's keybake.write), bakes and writes, and returns the --json summary
+// (with --dry-run, the dry run's, writing nothing). Prints the summary line, warnings and
+// progress on stderr unless s.quiet; the text dry run on stdout unless s.json; never the JSON.
+// Throws InputError, UnavailableError, OutputError, Interrupted.
+nlohmann::json run_bake(const BakeFlags& s, PoseSet* poses, const RunHooks& hooks);
+
 // The backend for that choice, blending the pose set (which must outlive it). When the
 // poses do not fit in device memory: with auto, the CPU backend (device.cuda and .note
 // updated, a warning printed unless device.quiet); with cuda, UnavailableError.

@@ -30,7 +30,9 @@ run_asan() {
   # Everything but CUDA is built and tested, the renderer included (OSMesa's llvmpipe and
   # OpenImageIO are not instrumented; their process-lifetime allocations are suppressed in
   # tests/sanitizers/lsan.supp). CUDA is left out: its runtime does not run under ASan and
-  # no GPU is here; the release build compiles and links it.
+  # no GPU is here; the release build compiles and links it. The Python module is left out
+  # too: an ASan extension loads only into a Python started with the ASan runtime preloaded;
+  # the release build tests it, and its engine is the code the whole suite runs here.
   # clang: GCC 12's UBSan instrumentation triples the compile time of the template-heavy
   # tests (36 s against 12 s for tests/io/gltf_writer_test.cpp); the -Werror build and the
   # release build are GCC, so both compilers see the code.
@@ -38,7 +40,7 @@ run_asan() {
   CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" -DKEYBAKE_TESTS=ON \
-    -DKEYBAKE_RENDER=ON -DKEYBAKE_CUDA=OFF >/dev/null
+    -DKEYBAKE_RENDER=ON -DKEYBAKE_CUDA=OFF -DKEYBAKE_PYTHON=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   stamp "asan: ctest"
   # keybake itself (run by the CLI tests) and its renderer plugin inherit these.

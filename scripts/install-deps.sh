@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what building and running keybake needs, from Debian 12's packages: the compiler
-# and CMake, the libraries keybake links, and OSMesa + OpenImageIO for `keybake render`.
+# and CMake, the libraries keybake links, OSMesa + OpenImageIO for `keybake render`, and
+# pybind11 + Python's headers + numpy for the Python module (`import keybake`).
 # Nothing for the tests (scripts/install-test-deps.sh adds those) and no network but the
 # Debian mirror. Safe to re-run: it installs only what is missing, and prints nothing when
 # nothing is. Needs root (or sudo) when something is missing.
@@ -11,6 +12,7 @@ packages=(
   build-essential cmake pkg-config
   libopenmesh-dev libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev
   libosmesa6-dev libopenimageio-dev
+  pybind11-dev python3-dev python3-numpy
 )
 
 mapfile -t missing < <(missing_packages "${packages[@]}")

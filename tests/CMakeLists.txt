@@ -59,3 +59,20 @@ add_test(NAME SlurmFarm.ArrayCancelResume
                  $<TARGET_FILE:keybake> $<TARGET_FILE:keybake-make-sample>)
 set_tests_properties(SlurmFarm.ArrayCancelResume PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 240 RESOURCE_LOCK slurm)
+
+# The Python module (python/, docs/python.md) with pytest: arrays in and out against the CLI's
+# files, the same bytes from keybake.write as from keybake bake, errors, Ctrl-C, flat memory.
+if(TARGET keybake_python)
+  add_test(NAME Python.Module
+           COMMAND ${KEYBAKE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KEYBAKE_BIN=$<TARGET_FILE:keybake>")
+  # The Blender add-on (blender/keybake_blender.py) in Blender 3.4, headless: installed from
+  # its file, the operator run on a pose set built in code, the evaluated mesh against
+  # keybake.bake. Skips (77) where Blender is not installed.
+  add_test(NAME Python.BlenderAddOn
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/blender_addon_test.sh
+                   ${CMAKE_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/blender/keybake_blender.py)
+  set_tests_properties(Python.BlenderAddOn PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
