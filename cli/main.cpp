@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/suggest.h"
 #include "io/output_formats.h"
+#include "render/video_settings.h"
 
 namespace {
 
@@ -22,11 +23,21 @@ std::string version_text() {
 #ifndef KEYBAKE_HAS_RENDER
         if (f.command == kb::OutputCommand::render) continue;
 #endif
+#ifndef KEYBAKE_HAS_VIDEO
+        if (kb::is_video_format(f.name)) continue;
+#endif
         s += std::string(first ? " " : ", ") + f.name;
         first = false;
     }
 #ifdef KEYBAKE_HAS_RENDER
     s += " (render: OSMesa)";
+#ifdef KEYBAKE_HAS_VIDEO
+    s += "\nvideo: yes (FFmpeg's libavcodec: h264, vp9)";
+#else
+    s += "\nvideo: no (built without FFmpeg's libraries)";
+#endif
+#else
+    s += "\nvideo: no (built without the renderer)";
 #endif
     return s;
 }

@@ -15,6 +15,7 @@
 #include "cli/command.h"
 #include "cli/progress.h"
 #include "cli/render_options.h"
+#include "cli/review_page.h"
 #include "core/bake.h"
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -83,7 +84,8 @@ int run_render(const RenderFlags& s) {
     }
 
     ThreadPool pool(s.threads);
-    std::vector<std::string> paths = input_paths(s.inputs, s.ext, {s.output, s.contact_sheet});
+    std::vector<std::string> paths =
+        input_paths(s.inputs, s.ext, {s.output, s.contact_sheet, s.html});
     std::vector<std::string> warnings;
     PoseSet poses = load_poses(paths, pool, warnings);
     choose_texture(poses, "", s.no_texture, warnings);
@@ -98,6 +100,7 @@ int run_render(const RenderFlags& s) {
         outputs = output_names(*find_output_format(job.output_path, OutputCommand::render),
                                job.output_path, job.pattern, job.range);
     if (!s.contact_sheet.empty()) outputs.push_back(s.contact_sheet);
+    if (!s.html.empty()) outputs.push_back(s.html);
     if (s.dry_run) {
         print_render_dry_run(s, job, poses, timeline, total_frames, outputs);
         return 0;
@@ -123,8 +126,73 @@ int run_render(const RenderFlags& s) {
     if (report.cancelled) return report_interrupted(report.cancelled, report.outputs.size());
     warnings.insert(warnings.end(), report.warnings.begin(), report.warnings.end());
     for (const auto& w : warnings) print_warning(s.quiet, w);
-    double total = seconds_since(start);
     const int64_t frames = job.format.empty() ? 0 : job.range.count() - kept;
+    const std::string rate =
+        std::to_string(job.video.rate.num) + "/" + std::to_string(job.video.rate.den);
+    const bool video = is_video_format(job.format);
+    const VideoCodec* codec = video ? find_video_codec(job.video.codec) : nullptr;
+    const int crf = codec ? (job.video.crf >= 0 ? job.video.crf : codec->crf_default) : -1;
+    if (!s.html.empty()) {
+        // The review page: written last, beside the outputs it shows.
+        ReviewPage page;
+        page.path = s.html;
+        page.format = job.format;
+        page.contact_sheet = s.contact_sheet;
+        for (const std::string& o : report.outputs)
+            if (o != s.contact_sheet) page.outputs.push_back(o);
+        VideoRate r = video_rate(timeline.fps);
+        page.fps_num = r.num > 0 ? r.num : int(std::lround(timeline.fps));
+        page.fps_den = r.num > 0 ? r.den : 1;
+        page.width = s.width;
+        page.height = s.height;
+        page.frames = frames;
+        page.title = "keybake review: " + std::filesystem::path(s.output).filename().string();
+        auto num = [](double v, const char* unit) {
+            char b[64];
+            std::snprintf(b, sizeof b, "%.3f%s", v, unit);
+            return std::string(b);
+        };
+        std::string inputs, times;
+        for (size_t k = 0; k < poses.names.size(); ++k) {
+            inputs += (k ? ", " : "") + poses.names[k];
+            times += (k ? ", " : "") + num(timeline.key_times[k], "");
+        }
+        const char* what = s.turntable > 0 ? "turntable" : job.still ? "still" : "sequence";
+        page.summary = {
+            {"inputs", std::to_string(poses.keyframe_count()) + " keyframes: " + inputs},
+            {"keyframe times (s)", times},
+            {"scheme", scheme_name(job.scheme)},
+            {"render",
+             std::string(what) +
+                 (s.turntable > 0 ? " of " + std::to_string(s.turntable) + " frames" : "")},
+            {"frames", std::to_string(frames) + " (" + std::to_string(job.range.first) + " to " +
+                           std::to_string(job.range.last - 1) + " of " +
+                           std::to_string(total_frames) + ")"},
+            {"frame rate", num(timeline.fps, " fps") + (video ? " (" + rate + ")" : "")},
+            {"size", std::to_string(s.width) + " x " + std::to_string(s.height) + ", " +
+                         std::to_string(report.samples) + " samples"},
+            {"mesh", std::to_string(poses.vertex_count()) + " vertices, " +
+                         std::to_string(report.triangles) + " triangles"},
+            {"output", s.output},
+        };
+        if (video)
+            page.summary.push_back({"video", job.video.codec + " yuv" +
+                                                 std::string(job.video.alpha ? "a" : "") +
+                                                 "420p BT.709, CRF " + std::to_string(crf) + ", " +
+                                                 report.video_encoder});
+        page.summary.push_back(
+            {"device", std::string(backend->name()) + "; " + report.gl_renderer});
+        page.summary.push_back(
+            {"timings",
+             "read " + num(read_seconds, " s") + ", framing " + num(report.bounds_seconds, " s") +
+                 ", blend " + num(report.blend_seconds, " s") + ", render " +
+                 num(report.render_seconds, " s") + ", encode " + num(report.encode_seconds, " s") +
+                 " (on workers), total " + num(seconds_since(start), " s") + ", " +
+                 num(frames / std::max(1e-9, seconds_since(start)), " frames/s")});
+        write_review_page(page);
+        report.outputs.push_back(s.html);
+    }
+    double total = seconds_since(start);
 
     if (!s.quiet)
         std::fprintf(stderr,
@@ -159,6 +227,7 @@ int run_render(const RenderFlags& s) {
                             {"gl_profile", report.core_profile ? "core" : "compatibility"},
                             {"outputs", report.outputs},
                             {"warnings", warnings},
+                            {"label", s.label},
                             {"seconds",
                              {{"read", read_seconds},
                               {"bounds", report.bounds_seconds},
@@ -166,6 +235,13 @@ int run_render(const RenderFlags& s) {
                               {"render", report.render_seconds},
                               {"encode", report.encode_seconds},
                               {"total", total}}}};
+        if (video)
+            j["video"] = {{"codec", job.video.codec},
+                          {"encoder", report.video_encoder},
+                          {"crf", crf},
+                          {"pix_fmt", job.video.alpha ? "yuva420p" : "yuv420p"},
+                          {"frame_rate", rate}};
+        if (!report.font.empty()) j["font"] = report.font;
         std::printf("%s\n", j.dump().c_str());
     }
     return 0;
@@ -176,7 +252,9 @@ int run_render(const RenderFlags& s) {
 Command add_render_command(CLI::App& app) {
     auto s = std::make_shared<RenderFlags>();
     CLI::App* cmd = app.add_subcommand(
-        "render", "Render the frames to PNG images (or a GIF) offscreen through OSMesa");
+        "render",
+        "Render the frames offscreen through OSMesa to PNG images, a GIF or a video (MP4, MOV, "
+        "WebM)");
     cmd->add_option("POSE", s->inputs, "Pose files, directories (natural order) or @list.txt")
         ->required();
     cmd->add_option("-o,--output", s->output, output_examples(OutputCommand::render, " | ", " | "));
@@ -230,6 +308,27 @@ Command add_render_command(CLI::App& app) {
     cmd->add_option("--encode-threads", s->encode_threads,
                     "PNG encoding threads (default: one per core)")
         ->group(image);
+
+    const char* video = "Video and review";
+    cmd->add_option("--video-codec", s->video_codec,
+                    "Video codec: h264 (.mp4 .mov, the default) or vp9 (.webm, the default; .mp4)")
+        ->group(video);
+    cmd->add_option("--crf", s->crf,
+                    "Video quality, constant rate factor: lower is better and bigger (h264 0-51, "
+                    "default 23; vp9 0-63, default 31)")
+        ->group(video);
+    cmd->add_option("--label", s->label,
+                    "Burn this text into a corner of every frame (PNG, GIF, video); placeholders "
+                    "{frame} {frames} {time} {scheme} {pose} {key}")
+        ->group(video);
+    cmd->add_option("--label-corner", s->label_corner,
+                    "bottom-left, bottom-right, top-left or top-right")
+        ->capture_default_str()
+        ->group(video);
+    cmd->add_option("--html", s->html,
+                    "Also write a self-contained review page (the video or a flipbook of the "
+                    "frames, the contact sheet, the run's summary) to this .html file")
+        ->group(video);
 
     const char* camera = "Camera";
     cmd->add_option("--up", s->up, "Up axis of the poses: y, or z (Blender)")

@@ -1,10 +1,13 @@
 #include "cli/render_options.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/suggest.h"
 #include "io/paths.h"
+#include "render/label_template.h"
 
 namespace kb {
 
@@ -49,6 +52,72 @@ void choose_output(const std::string& output, RenderJob& job) {
     if (!format) throw InputError(unknown_output_message(output, OutputCommand::render));
     job.format = format->name;
     job.pattern = output_pattern(*format, output);
+}
+
+std::string joined(const std::vector<std::string>& names, const char* last = " or ") {
+    std::string text;
+    for (size_t i = 0; i < names.size(); ++i)
+        text += (i == 0 ? "" : i + 1 == names.size() ? last : ", ") + names[i];
+    return text;
+}
+
+// A video -o: the codec for the container, --crf in its range, an even size (YUV 4:2:0
+// halves the chroma planes: an odd width or height is refused, not padded, so the video's
+// pixels are the PNG render's), alpha only where the codec has it.
+void plan_video(const RenderFlags& s, RenderJob& job) {
+    auto given = [&](const char* flag) { return s.given.count(flag) > 0; };
+    const bool video = is_video_format(job.format);
+    if (!video) {
+        for (const char* flag : {"--video-codec", "--crf"})
+            if (given(flag))
+                throw InputError(std::string(flag) +
+                                 " is for video outputs (-o turntable.mp4, anim.mov, anim.webm), "
+                                 "not " +
+                                 (s.output.empty() ? "a contact sheet alone" : s.output));
+        return;
+    }
+#ifndef KEYBAKE_HAS_VIDEO
+    throw UnavailableError(s.output +
+                           ": this keybake was built without FFmpeg's libraries (Debian: "
+                           "libavcodec-dev libavformat-dev libswscale-dev): no video outputs; "
+                           "render PNG frames or a GIF");
+#endif
+    const std::vector<std::string> codecs = video_codecs_for(job.format);
+    std::string codec = s.video_codec.empty() ? codecs.front() : s.video_codec;
+    if (std::find(codecs.begin(), codecs.end(), codec) == codecs.end()) {
+        std::vector<std::string> all;
+        for (const VideoCodec& c : kVideoCodecs) all.push_back(c.name);
+        std::string hint = find_video_codec(codec) ? "" : did_you_mean(codec, all);
+        throw InputError("--video-codec " + codec + hint + ": " + s.output + " (." + job.format +
+                         ") takes " + joined(codecs));
+    }
+    const VideoCodec& info = *find_video_codec(codec);
+    if (given("--crf") && (s.crf < info.crf_min || s.crf > info.crf_max))
+        throw InputError("--crf " + std::to_string(s.crf) + ": " + codec + " takes " +
+                         std::to_string(info.crf_min) + " to " + std::to_string(info.crf_max) +
+                         " (" + info.crf_note + "; default " + std::to_string(info.crf_default) +
+                         ")");
+    if (s.width % 2 || s.height % 2) {
+        auto even = [](int v, const char* flag) {
+            return v % 2 ? std::string(" ") + flag + " " + std::to_string(v - 1) + " or " +
+                               std::to_string(v + 1)
+                         : std::string();
+        };
+        throw InputError("--width " + std::to_string(s.width) + " --height " +
+                         std::to_string(s.height) + ": " + s.output +
+                         " is YUV 4:2:0 video, which needs an even width and height; use" +
+                         even(s.width, "--width") + even(s.height, "--height"));
+    }
+    job.video.container = job.format;
+    job.video.codec = codec;
+    job.video.crf = given("--crf") ? s.crf : -1;
+    if (job.style.transparent) {
+        if (!video_has_alpha(job.format, codec))
+            throw InputError("--background transparent: " + codec + " in ." + job.format +
+                             " has no alpha channel; alpha needs -o anim.webm (VP9 with alpha) "
+                             "or PNG frames (-o frames/frame_%04d.png)");
+        job.video.alpha = true;
+    }
 }
 
 }  // namespace
@@ -127,6 +196,33 @@ RenderJob plan_render(const RenderFlags& s) {
     job.sheet.columns = s.sheet_columns;
     job.png = PngSettings{s.png_compression, png_filter_flags(s.png_filter)};
     job.encode_threads = s.encode_threads;
+    plan_video(s, job);
+    if (!s.label.empty()) {
+        std::string out, error;
+        if (!expand_label(s.label, nullptr, out, error))
+            throw InputError("--label " + s.label + ": " + error +
+                             " (placeholders: " + kLabelPlaceholders + ")");
+        if (job.format.empty())
+            throw InputError(
+                "--label is drawn on the frames of -o; the contact sheet has its own "
+                "captions");
+    }
+    job.label = s.label;
+    check_one_of("--label-corner", s.label_corner,
+                 {"bottom-left", "bottom-right", "top-left", "top-right"});
+    job.label_corner = s.label_corner == "top-left"       ? LabelCorner::top_left
+                       : s.label_corner == "top-right"    ? LabelCorner::top_right
+                       : s.label_corner == "bottom-right" ? LabelCorner::bottom_right
+                                                          : LabelCorner::bottom_left;
+    if (!s.html.empty()) {
+        std::string ext = lower_extension(s.html);
+        if (ext != ".html" && ext != ".htm")
+            throw InputError("--html " + s.html + ": the review page is a .html file");
+        if (job.format.empty())
+            throw InputError(
+                "--html shows the frames of -o: give -o too (turntable.mp4, "
+                "frames/frame_%04d.png, ...)");
+    }
     return job;
 }
 
@@ -142,7 +238,18 @@ void fit_render_to_poses(RenderJob& job, const RenderFlags& s, const PoseSet& po
                 : s.turntable > 0 ? frame_range_for(s.timing, s.turntable)
                                   : frame_range_for(s.timing, count);
     if (const OutputFormat* format = find_output_format(job.output_path, OutputCommand::render))
-        check_one_frame_per_file(*format, s.output, job.pattern, job.range.count(), "or anim.gif");
+        check_one_frame_per_file(*format, s.output, job.pattern, job.range.count(),
+                                 "or anim.gif, turntable.mp4");
+    if (is_video_format(job.format)) {
+        job.video.rate = video_rate(timeline.fps);
+        if (job.video.rate.num <= 0) {
+            char fps[64];
+            std::snprintf(fps, sizeof fps, "%.9g", timeline.fps);
+            throw InputError(std::string("--fps ") + fps +
+                             ": a video's frame rate is a fraction with a denominator up to 1000, "
+                             "or an NTSC rate (29.97 = 30000/1001, 23.976, 59.94)");
+        }
+    }
     for (size_t k = 0; k < poses.keyframe_count(); ++k) {
         char t[32];
         std::snprintf(t, sizeof t, " t=%.2f", timeline.key_times[k]);

@@ -40,6 +40,11 @@ struct RenderFlags {
     int encode_threads = 0;
     std::string sheet_cell = "240x320";
     int sheet_columns = 0;
+    std::string video_codec;  // empty: the container's default
+    int crf = -1;             // < 0: the codec's default
+    std::string label;        // --label TEXT
+    std::string label_corner = "bottom-left";
+    std::string html;  // --html review.html
     GivenFlags given;
 };
 

@@ -66,6 +66,14 @@ const OutputFormat kFormats[] = {
      false, nullptr},
     {"gif", ".gif", "anim.gif", "one looping animated GIF", C::render, F::one, true, false, false,
      nullptr},
+    {"mp4", ".mp4", "turntable.mp4",
+     "MP4 video: H.264 (or --video-codec vp9), yuv420p BT.709, index first (+faststart)", C::render,
+     F::one, true, false, false, nullptr},
+    {"mov", ".mov", "anim.mov", "QuickTime video: H.264, yuv420p BT.709, index first", C::render,
+     F::one, true, false, false, nullptr},
+    {"webm", ".webm", "anim.webm",
+     "WebM video: VP9, yuv420p BT.709 (with alpha for --background transparent)", C::render, F::one,
+     true, false, false, nullptr},
 };
 
 }  // namespace

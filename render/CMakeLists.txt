@@ -53,13 +53,43 @@ if(NOT KB_OSMESA_TARGET OR NOT KB_OIIO_TARGET)
 endif()
 message(STATUS "keybake render: OSMesa + OpenImageIO ${OpenImageIO_VERSION}")
 
+# Video outputs (-o anim.mp4 / .mov / .webm) through FFmpeg's libraries (Debian:
+# libavcodec-dev libavformat-dev libswscale-dev): built when they are found (AUTO), required
+# (ON) or left out (OFF). Users of keybake_render_loader (the CLI, --version) get
+# KEYBAKE_HAS_VIDEO with them.
+set(KEYBAKE_VIDEO AUTO CACHE STRING "Video outputs through FFmpeg's libraries: AUTO, ON, OFF")
+set_property(CACHE KEYBAKE_VIDEO PROPERTY STRINGS AUTO ON OFF)
+set(KB_HAS_VIDEO OFF)
+if(NOT KEYBAKE_VIDEO STREQUAL "OFF" AND PkgConfig_FOUND)
+  pkg_check_modules(KB_LIBAV QUIET IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+  if(KB_LIBAV_FOUND)
+    set(KB_HAS_VIDEO ON)
+  endif()
+endif()
+if(KEYBAKE_VIDEO STREQUAL "ON" AND NOT KB_HAS_VIDEO)
+  message(FATAL_ERROR "KEYBAKE_VIDEO is ON but FFmpeg's libraries were not found (Debian: "
+                      "libavcodec-dev libavformat-dev libswscale-dev; scripts/install-deps.sh)")
+endif()
+if(KB_HAS_VIDEO)
+  message(STATUS "keybake render: video (MP4, MOV, WebM) through libavcodec ${KB_LIBAV_libavcodec_VERSION}")
+else()
+  message(STATUS "keybake render: no video outputs (FFmpeg's libraries not found or KEYBAKE_VIDEO=OFF)")
+endif()
+
 # keybake_render: the renderer's code, position independent so it can go into the plugin.
 # render_bench.cpp is here too: `keybake bench` runs it through the plugin.
 file(GLOB KB_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER KB_RENDER_SOURCES EXCLUDE REGEX "/(plugin_entry|plugin_loader)\\.cpp$")
+if(NOT KB_HAS_VIDEO)
+  list(FILTER KB_RENDER_SOURCES EXCLUDE REGEX "/video_file\\.cpp$")
+endif()
 add_library(keybake_render STATIC ${KB_RENDER_SOURCES})
 kb_library(keybake_render)
 target_link_libraries(keybake_render PUBLIC keybake_io ${KB_OSMESA_TARGET} ${KB_OIIO_TARGET})
+if(KB_HAS_VIDEO)
+  target_link_libraries(keybake_render PUBLIC PkgConfig::KB_LIBAV)
+  target_compile_definitions(keybake_render PUBLIC KEYBAKE_HAS_VIDEO)
+endif()
 
 # The plugin keybake loads for `keybake render` only (render/plugin_loader.cpp): OSMesa pulls in
 # LLVM and OpenImageIO some 250 codec libraries; linked into keybake itself they would cost
@@ -83,3 +113,6 @@ add_library(keybake_render_loader STATIC ${CMAKE_CURRENT_SOURCE_DIR}/plugin_load
 kb_library(keybake_render_loader)
 target_link_libraries(keybake_render_loader PUBLIC keybake_core PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(keybake_render_loader PUBLIC KEYBAKE_HAS_RENDER)
+if(KB_HAS_VIDEO)
+  target_compile_definitions(keybake_render_loader PUBLIC KEYBAKE_HAS_VIDEO)
+endif()

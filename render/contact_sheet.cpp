@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "render/label_font.h"
+#include "render/label_text.h"
 
 namespace kb {
 
@@ -20,7 +20,8 @@ ContactSheetLayout contact_sheet_layout(int cells, const ContactSheetSettings& s
 
 Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh& mesh,
                            const std::vector<std::string>& labels, const ViewSettings& view,
-                           const DrawStyle& style, const ContactSheetSettings& s) {
+                           const DrawStyle& style, const ContactSheetSettings& s,
+                           const std::string& font) {
     const int p = int(poses.keyframe_count());
     const size_t m = poses.vertex_count();
     ContactSheetLayout layout = contact_sheet_layout(p, s);
@@ -39,9 +40,11 @@ Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh&
     for (size_t i = 0; i < sheet.pixels.size(); i += 4) std::memcpy(&sheet.pixels[i], bg, 4);
     float luma =
         0.3f * style.background[0] + 0.6f * style.background[1] + 0.1f * style.background[2];
-    const uint8_t ink_light[3] = {225, 225, 230}, ink_dark[3] = {30, 30, 35},
-                  ink_grey[3] = {128, 128, 128};
-    const uint8_t* ink = style.transparent ? ink_grey : luma > 0.5f ? ink_dark : ink_light;
+    const float ink_light[4] = {0.88f, 0.88f, 0.9f, 1}, ink_dark[4] = {0.12f, 0.12f, 0.14f, 1},
+                ink_grey[4] = {0.5f, 0.5f, 0.5f, 1};
+    const float* ink = style.transparent ? ink_grey : luma > 0.5f ? ink_dark : ink_light;
+    const TextPainter text(font);
+    const int size = 15, ascent = text.ascent(size), descent = text.descent(size);
 
     MeshRenderer renderer(gl, mesh, s.cell_width, s.cell_height, s.samples);
     Image cell;
@@ -52,12 +55,11 @@ Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh&
         for (int y = 0; y < s.cell_height; ++y)
             std::memcpy(sheet.at(x0, y0 + y), cell.at(0, y), size_t(s.cell_width) * 4);
 
-        std::string text = k < int(labels.size()) ? labels[k] : std::to_string(k);
-        int scale = label_width(text, 2) <= s.cell_width ? 2 : 1;
-        while (!text.empty() && label_width(text, scale) > s.cell_width) text.pop_back();
-        int tx = x0 + (s.cell_width - label_width(text, scale)) / 2;
-        int ty = y0 + s.cell_height + (layout.label_height - 7 * scale) / 2;
-        draw_label(sheet, tx, ty, text, scale, ink);
+        std::string label = k < int(labels.size()) ? labels[k] : std::to_string(k);
+        label = text.fit(label, size, s.cell_width - 4);
+        int tx = x0 + (s.cell_width - text.width(label, size)) / 2;
+        int baseline = y0 + s.cell_height + (layout.label_height - ascent - descent) / 2 + ascent;
+        text.draw(sheet, tx, baseline, label, size, ink);
     }
     return sheet;
 }

@@ -31,10 +31,12 @@ struct ContactSheetLayout {
 ContactSheetLayout contact_sheet_layout(int cells, const ContactSheetSettings& settings);
 
 // Renders keyframe k of `poses` (its own positions and colours) into cell k, row by row,
-// with labels[k] under it, all from one framing on the union of the keyframes' bounds.
-// RGBA, transparent where the style's background is.
+// with labels[k] under it (UTF-8, drawn with the TrueType `font`, render/label_text.h; cut
+// with "…" to the cell's width), all from one framing on the union of the keyframes'
+// bounds. RGBA, transparent where the style's background is.
 Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh& mesh,
                            const std::vector<std::string>& labels, const ViewSettings& view,
-                           const DrawStyle& style, const ContactSheetSettings& settings);
+                           const DrawStyle& style, const ContactSheetSettings& settings,
+                           const std::string& font);
 
 }  // namespace kb

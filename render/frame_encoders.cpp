@@ -9,6 +9,11 @@
 #include <mutex>
 #include <thread>
 
+#include "core/error.h"
+#ifdef KEYBAKE_HAS_VIDEO
+#include "render/video_file.h"
+#endif
+
 namespace kb {
 
 namespace {
@@ -182,6 +187,38 @@ private:
     EncodeQueue queue_;
 };
 
+#ifdef KEYBAKE_HAS_VIDEO
+class VideoWriter final : public FrameEncoder {
+public:
+    VideoWriter(const std::string& path, int width, int height, const VideoSettings& settings)
+        : video_(std::make_unique<VideoFile>(path, width, height, settings)),
+          path_(path),
+          queue_(1, 3, [this](int64_t, Image& image) { video_->append(image); }) {}
+
+    void submit(int64_t frame, Image&& image) override { queue_.push(frame, std::move(image)); }
+    Image spare_image() override { return queue_.spare(); }
+    void finish() override {
+        queue_.drain();
+        video_->commit();
+        done_ = true;
+    }
+    void abandon() override {
+        queue_.stop();
+        video_.reset();  // removes the temporary file: no partial video is left
+    }
+    std::vector<std::string> outputs() const override {
+        return done_ ? std::vector<std::string>{path_} : std::vector<std::string>{};
+    }
+    double encode_seconds() const override { return queue_.seconds(); }
+
+private:
+    std::unique_ptr<VideoFile> video_;
+    std::string path_;
+    bool done_ = false;
+    EncodeQueue queue_;
+};
+#endif
+
 }  // namespace
 
 std::unique_ptr<FrameEncoder> make_png_encoder(std::function<std::string(int64_t)> name_of,
@@ -193,6 +230,18 @@ std::unique_ptr<FrameEncoder> make_png_encoder(std::function<std::string(int64_t
 
 std::unique_ptr<FrameEncoder> make_gif_encoder(const std::string& path, double fps) {
     return std::make_unique<GifWriter>(path, fps);
+}
+
+std::unique_ptr<FrameEncoder> make_video_encoder(const std::string& path, int width, int height,
+                                                 const VideoSettings& settings) {
+#ifdef KEYBAKE_HAS_VIDEO
+    return std::make_unique<VideoWriter>(path, width, height, settings);
+#else
+    (void)width, (void)height, (void)settings;
+    throw UnavailableError(path +
+                           ": this renderer was built without FFmpeg's libraries (Debian: "
+                           "libavcodec-dev libavformat-dev libswscale-dev): no video outputs");
+#endif
 }
 
 }  // namespace kb

@@ -9,6 +9,7 @@
 
 #include "render/image.h"
 #include "render/image_files.h"
+#include "render/video_settings.h"
 
 namespace kb {
 
@@ -42,5 +43,12 @@ std::unique_ptr<FrameEncoder> make_png_encoder(std::function<std::string(int64_t
 
 // All frames as one looping GIF at `fps`, encoded on one worker thread in frame order.
 std::unique_ptr<FrameEncoder> make_gif_encoder(const std::string& path, double fps);
+
+// All frames as one video (render/video_file.h), encoded on one worker thread in frame order
+// while the next frames render; the queue holds at most 3 frames, so memory stays flat in
+// the frame count. The file appears only at finish(). Throws UnavailableError in a plugin
+// built without FFmpeg's libraries, or when libavcodec lacks the codec's encoder.
+std::unique_ptr<FrameEncoder> make_video_encoder(const std::string& path, int width, int height,
+                                                 const VideoSettings& settings);
 
 }  // namespace kb

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 
 #include "core/stopwatch.h"
 
@@ -11,7 +13,12 @@
 #include "render/frame_encoders.h"
 #include "render/gl_thread.h"
 #include "render/image_files.h"
+#include "render/label_template.h"
+#include "render/label_text.h"
 #include "render/render_sink.h"
+#ifdef KEYBAKE_HAS_VIDEO
+#include "render/video_file.h"
+#endif
 
 namespace kb {
 
@@ -30,12 +37,20 @@ std::unique_ptr<FrameEncoder> gif_encoder(const RenderJob& job) {
     return make_gif_encoder(job.output_path, job.timeline->fps);
 }
 
+std::unique_ptr<FrameEncoder> video_encoder(const RenderJob& job) {
+    return make_video_encoder(job.output_path, job.width, job.height, job.video);
+}
+
 // The encoder of each render output in io/output_formats.cpp, by the row's name.
 struct EncoderRow {
     const char* format;
     std::unique_ptr<FrameEncoder> (*make)(const RenderJob& job);
 };
-const EncoderRow kEncoders[] = {{"png", png_encoder}, {"gif", gif_encoder}};
+const EncoderRow kEncoders[] = {{"png", png_encoder},
+                                {"gif", gif_encoder},
+                                {"mp4", video_encoder},
+                                {"mov", video_encoder},
+                                {"webm", video_encoder}};
 
 std::unique_ptr<FrameEncoder> encoder_for(const RenderJob& job) {
     if (job.format.empty()) return nullptr;
@@ -55,6 +70,15 @@ RenderReport run_render_job(const RenderJob& job) {
     report.gl_renderer = gl.context().renderer();
     report.core_profile = gl.context().core_profile();
     report.samples = job.samples;
+    // Labels and contact sheets need a font file: a missing one says so before any work.
+    if (!job.label.empty() || !job.contact_sheet.empty()) report.font = find_label_font();
+    if (is_video_format(job.format)) {
+        const VideoCodec* codec = find_video_codec(job.video.codec);
+        report.video_encoder = codec ? codec->encoder : job.video.codec;
+#ifdef KEYBAKE_HAS_VIDEO
+        report.video_encoder += " (" + video_library_versions() + ")";
+#endif
+    }
 
     const bool fixed_pose = job.pose >= 0, fixed_time = !std::isnan(job.time);
     const int64_t count = timeline.frame_count();
@@ -131,6 +155,31 @@ RenderReport run_render_job(const RenderJob& job) {
             MeshRenderer renderer(gl, mesh, job.width, job.height, job.samples);
             report.samples = renderer.samples();
             RenderSink sink(renderer, framing, job.view, job.style, *encoder, job.turntable);
+            std::optional<TextPainter> painter;
+            if (!job.label.empty()) {
+                painter.emplace(report.font);
+                const int64_t frames = job.turntable > 0 ? job.turntable : job.still ? 1 : count;
+                sink.set_overlay([&, frames, fixed_pose](const Frame& frame, Image& image) {
+                    LabelFields fields;
+                    fields.frame = frame.index;
+                    fields.frames = frames;
+                    fields.time = frame.time;
+                    fields.scheme = scheme_name(job.scheme);
+                    // The pose: the keyframe weighted most; "key K" at a keyframe's time.
+                    uint32_t best = 0;
+                    double weight = -INFINITY;
+                    for (const KeyWeight& w : frame.weights)
+                        if (w.weight > weight) best = w.key, weight = w.weight;
+                    fields.pose = std::filesystem::path(poses.names[best]).filename().string();
+                    if (fixed_pose) fields.key = job.pose;
+                    for (size_t k = 0; k < timeline.key_times.size() && fields.key < 0; ++k)
+                        if (std::fabs(frame.time - timeline.key_times[k]) < 1e-6)
+                            fields.key = int(k);
+                    std::string text, error;
+                    expand_label(job.label, &fields, text, error);
+                    painter->draw_corner_label(image, text, job.label_corner);
+                });
+            }
             BakeHooks hooks;
             hooks.cancel = job.cancel;
             hooks.progress = job.progress;
@@ -145,8 +194,8 @@ RenderReport run_render_job(const RenderJob& job) {
             auto start = std::chrono::steady_clock::now();
             ContactSheetSettings sheet = job.sheet;
             sheet.samples = job.samples;
-            Image image =
-                render_contact_sheet(gl, poses, mesh, job.sheet_labels, job.view, job.style, sheet);
+            Image image = render_contact_sheet(gl, poses, mesh, job.sheet_labels, job.view,
+                                               job.style, sheet, report.font);
             report.render_seconds += seconds_since(start);
             start = std::chrono::steady_clock::now();
             write_png(job.contact_sheet, image, job.style.transparent, job.png);

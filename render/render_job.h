@@ -21,6 +21,8 @@
 #include "render/contact_sheet.h"
 #include "render/gl_scene.h"
 #include "render/image_files.h"
+#include "render/label_text.h"
+#include "render/video_settings.h"
 
 namespace kb {
 
@@ -54,6 +56,11 @@ struct RenderJob {
     std::string output_path;
     PngSettings png;
     int encode_threads = 0;  // <= 0: one per hardware thread
+    VideoSettings video;     // for the video rows (mp4, mov, webm)
+
+    // --label: burned into every frame (render/label_template.h's placeholders); empty: none.
+    std::string label;
+    LabelCorner label_corner = LabelCorner::bottom_left;
 
     std::string contact_sheet;  // empty: none
     ContactSheetSettings sheet;
@@ -70,7 +77,9 @@ struct RenderReport {
     std::vector<std::string> warnings;
     std::string gl_version, gl_renderer;
     bool core_profile = false;
-    int samples = 1;  // multisamples per pixel actually used
+    int samples = 1;            // multisamples per pixel actually used
+    std::string video_encoder;  // "libx264 (libavcodec 59.37.100, ...)" for video outputs
+    std::string font;           // the font file labels were drawn with, if any
     size_t triangles = 0;
     int cancelled = 0;  // the signal that stopped the run, or 0
     double bounds_seconds = 0, blend_seconds = 0, render_seconds = 0, encode_seconds = 0;

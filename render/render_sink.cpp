@@ -21,6 +21,7 @@ void RenderSink::write_frame(const Frame& frame) {
     Camera camera = camera_for(framing_, view_, orbit);
     Image image = encoder_.spare_image();
     renderer_.render(frame.positions, frame.colors, camera, style_, image);
+    if (overlay_) overlay_(frame, image);
     render_seconds_ += seconds_since(start);
     encoder_.submit(frame.index, std::move(image));
 }

@@ -27,6 +27,10 @@ public:
     std::vector<std::string> outputs() const override { return encoder_.outputs(); }
 
     double render_seconds() const { return render_seconds_; }  // normals + draw + read back
+    // Drawn over every frame after it is rendered (the --label), on the bake's writer thread.
+    void set_overlay(std::function<void(const Frame&, Image&)> overlay) {
+        overlay_ = std::move(overlay);
+    }
 
 private:
     MeshRenderer& renderer_;
@@ -36,6 +40,7 @@ private:
     FrameEncoder& encoder_;
     int64_t orbit_frames_;
     double render_seconds_ = 0;
+    std::function<void(const Frame&, Image&)> overlay_;
 };
 
 // The bounds of frames [range) of `context` (frame_weights), each blended with the backend

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs what building and running keybake needs, from Debian 12's packages: the compiler
-# and CMake, the libraries keybake links, and OSMesa + OpenImageIO for `keybake render`.
+# and CMake, the libraries keybake links, OSMesa + OpenImageIO for `keybake render`,
+# FFmpeg's libraries for its video outputs (libavcodec-dev libavformat-dev libswscale-dev:
+# -o anim.mp4/.mov/.webm) and fonts-dejavu-core (DejaVu Sans, the font of --label and the
+# contact sheet's captions, found by path at run time).
 # Nothing for the tests (scripts/install-test-deps.sh adds those) and no network but the
 # Debian mirror. Safe to re-run: it installs only what is missing, and prints nothing when
 # nothing is. Needs root (or sudo) when something is missing.
@@ -11,6 +14,7 @@ packages=(
   build-essential cmake pkg-config
   libopenmesh-dev libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev
   libosmesa6-dev libopenimageio-dev
+  libavcodec-dev libavformat-dev libswscale-dev fonts-dejavu-core
 )
 
 mapfile -t missing < <(missing_packages "${packages[@]}")

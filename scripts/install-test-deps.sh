@@ -10,6 +10,10 @@
 #                                own npm, which Debian's npm package would conflict with)
 #   gltf-validator (npm)         from the npm registry into build/node_modules (git-ignored),
 #                                or $KEYBAKE_NODE_PREFIX/node_modules
+#   ffmpeg                       ffprobe and ffmpeg read back the videos keybake render writes
+#                                (frame count, rate, colour tags; frames decoded for PSNR)
+#   chromium                     the review page (--html) opened headless and offline, its
+#                                video played, a screenshot taken
 #   slurm-wlm, munge             a single-node Slurm (scripts/slurm-local.sh) for the farm
 #                                test (tests/farm/slurm_farm_test.sh: docs/farm.md's job array)
 # Safe to re-run: it installs only what is missing. Needs root (or sudo) when a Debian
@@ -20,7 +24,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 
 "$here/install-deps.sh"
 
-packages=(libgtest-dev libtinygltf-dev clang libclang-rt-14-dev slurm-wlm munge)
+packages=(libgtest-dev libtinygltf-dev clang libclang-rt-14-dev slurm-wlm munge ffmpeg chromium)
 mapfile -t missing < <(missing_packages "${packages[@]}")
 command -v python3 >/dev/null 2>&1 || missing+=(python3)
 { command -v npm >/dev/null 2>&1 && command -v node >/dev/null 2>&1; } || missing+=(nodejs npm)
