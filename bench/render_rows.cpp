@@ -63,6 +63,7 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
         job.frames = size.frames;
         job.dir = options.dir + "/render";
         if (size.textured) job.texture = &texture;
+        job.video = size.vertices == 20000 && !size.textured;
         RenderBenchResult r;
         try {
             run(render_bench_abi(), job, r);
@@ -89,6 +90,27 @@ void bench_render(ThreadPool& pool, const BenchOptions& options, std::vector<Ben
         row.note = note;
         rows.push_back(row);
 
+        if (job.video) {
+            BenchRow video;
+            video.name = "render 40k triangles 1280x720 + MP4 (H.264)";
+            if (r.video_fps > 0) {
+                video.value = r.video_fps;
+                video.unit = "frames/s";
+                video.limit = r.pipeline_fps;
+                video.limit_name = "the same render to PNG";
+                video.target = 0;
+                std::snprintf(note, sizeof note,
+                              "x264 crf 23 preset faster, yuv420p; %.2fx the PNG pipeline; "
+                              "encode %.1f ms/frame on its thread; %zu kB; target >= 30 "
+                              "frames/s here",
+                              r.video_fps / r.pipeline_fps,
+                              1e3 * r.video_encode_seconds / job.frames, r.video_bytes / 1000);
+                video.note = note;
+            } else {
+                video.note = "skipped: " + r.video_note;
+            }
+            rows.push_back(video);
+        }
         if (size.vertices == 20000 && !size.textured) {
             BenchRow png;
             png.name = "PNG encode 1280x720 RGB";

@@ -88,6 +88,28 @@ RenderBenchResult run_render_bench(const RenderBenchJob& job) {
         result.render_seconds = sink.render_seconds();
         result.encode_seconds = encoder->encode_seconds();
     }
+    // 4. The same pipeline into one MP4 (H.264, the defaults of -o turntable.mp4).
+    if (job.video) {
+        std::filesystem::remove_all(job.dir);
+        try {
+            GlThread gl;
+            MeshRenderer renderer(gl, mesh, job.width, job.height, job.samples);
+            VideoSettings video;
+            video.container = "mp4";
+            video.codec = "h264";
+            video.rate = VideoRate{30, 1};
+            const std::string path = job.dir + "/bench.mp4";
+            auto encoder = make_video_encoder(path, job.width, job.height, video);
+            RenderSink sink(renderer, framing, view, style, *encoder);
+            auto t = std::chrono::steady_clock::now();
+            bake(bake_context, *job.backend, sink);
+            result.video_fps = double(range.count()) / seconds_since(t);
+            result.video_encode_seconds = encoder->encode_seconds();
+            result.video_bytes = std::filesystem::file_size(path);
+        } catch (const std::exception& e) {
+            result.video_note = e.what();
+        }
+    }
     std::filesystem::remove_all(job.dir);
     return result;
 }

@@ -22,6 +22,8 @@ struct RenderBenchJob {
     // Set (with UVs in the poses): both loops draw it, as a textured `keybake render` does.
     const Image* texture = nullptr;
     std::string dir;  // the pipeline's PNG files go here (removed after)
+    // Also the same pipeline into one H.264 MP4 (the default -o turntable.mp4 settings).
+    bool video = false;
 };
 
 struct RenderBenchResult {
@@ -38,6 +40,11 @@ struct RenderBenchResult {
     // and time the default setting saves.
     double png_default_seconds = 0;
     size_t png_default_bytes = 0;
+    // job.video: frames/s of the pipeline into an MP4 (0 with video_note saying why not),
+    // seconds of encoding on the encoder's thread, the file's bytes.
+    double video_fps = 0, video_encode_seconds = 0;
+    size_t video_bytes = 0;
+    std::string video_note;
 };
 
 // Throws UnavailableError (no usable OpenGL), OutputError.

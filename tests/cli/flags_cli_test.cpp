@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/output_formats.h"
+#include "render/video_settings.h"
 #include "tests/support/fixtures.h"
 
 namespace kb {
@@ -63,8 +64,16 @@ TEST(FlagsCli, VersionListsEveryOutputOfTheTable) {
 #ifndef KEYBAKE_HAS_RENDER
         if (f.command == OutputCommand::render) continue;
 #endif
+#ifndef KEYBAKE_HAS_VIDEO
+        if (is_video_format(f.name)) continue;
+#endif
         EXPECT_NE(r.out.find(std::string(" ") + f.name), std::string::npos) << f.name << r.out;
     }
+#ifdef KEYBAKE_HAS_VIDEO
+    EXPECT_NE(r.out.find("\nvideo: yes"), std::string::npos) << r.out;
+#else
+    EXPECT_NE(r.out.find("\nvideo: no"), std::string::npos) << r.out;
+#endif
 }
 
 TEST(FlagsCli, DryRunListsKeyframesFramesAndOutputsWritingNothing) {

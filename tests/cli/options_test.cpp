@@ -77,9 +77,10 @@ TEST(OutputFormats, MessagesListTheTable) {
     for (const OutputFormat& f : output_formats())
         EXPECT_EQ(m.find(f.example) != std::string::npos, f.command == OutputCommand::bake) << m;
     EXPECT_EQ(unknown_output_message("x.jpg", OutputCommand::render),
-              "x.jpg: unknown image type (use frames/frame_%04d.png, still.png or anim.gif)");
+              "x.jpg: unknown image type (use frames/frame_%04d.png, still.png, anim.gif, "
+              "turntable.mp4, anim.mov or anim.webm)");
     EXPECT_EQ(output_examples(OutputCommand::render, " | ", " | "),
-              "frames/frame_%04d.png | still.png | anim.gif");
+              "frames/frame_%04d.png | still.png | anim.gif | turntable.mp4 | anim.mov | anim.webm");
 }
 
 TEST(OutputFormats, DocsListEveryType) {
