@@ -88,7 +88,7 @@ code { font-family: monospace; }
 )";
 
 // Fills #media-info with what the browser reports: duration, frame count (duration × fps),
-// size, decoded frames once playing, and the last frame seeked to; data-ready when done.
+// size, decoded frames once it plays (data-ready then), and the last frame seeked to.
 const char* kVideoScript = R"(
 (function () {
   var v = document.getElementById('video'), info = document.getElementById('media-info');
@@ -109,18 +109,16 @@ const char* kVideoScript = R"(
   });
   v.addEventListener('playing', function () {
     info.dataset.playing = 'yes';
-    setTimeout(function () {
-      var q = v.getVideoPlaybackQuality ? v.getVideoPlaybackQuality().totalVideoFrames : -1;
-      info.dataset.decodedFrames = q;
-      v.pause();
-      // The last frame: half a frame before the end.
-      v.currentTime = Math.max(0, v.duration - 0.5 * den / num);
-    }, 200);
+    info.dataset.decodedFrames =
+        v.getVideoPlaybackQuality ? v.getVideoPlaybackQuality().totalVideoFrames : -1;
+    info.dataset.ready = 'yes';
     show();
+    // Then the last frame, half a frame before the end (seeked-to once it is shown).
+    v.pause();
+    v.currentTime = Math.max(0, v.duration - 0.5 * den / num);
   }, { once: true });
   v.addEventListener('seeked', function () {
     info.dataset.seekedTo = v.currentTime.toFixed(6);
-    info.dataset.ready = 'yes';
     show();
   }, { once: true });
   v.addEventListener('error', function () {

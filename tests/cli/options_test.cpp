@@ -79,8 +79,9 @@ TEST(OutputFormats, MessagesListTheTable) {
     EXPECT_EQ(unknown_output_message("x.jpg", OutputCommand::render),
               "x.jpg: unknown image type (use frames/frame_%04d.png, still.png, anim.gif, "
               "turntable.mp4, anim.mov or anim.webm)");
-    EXPECT_EQ(output_examples(OutputCommand::render, " | ", " | "),
-              "frames/frame_%04d.png | still.png | anim.gif | turntable.mp4 | anim.mov | anim.webm");
+    EXPECT_EQ(
+        output_examples(OutputCommand::render, " | ", " | "),
+        "frames/frame_%04d.png | still.png | anim.gif | turntable.mp4 | anim.mov | anim.webm");
 }
 
 TEST(OutputFormats, DocsListEveryType) {

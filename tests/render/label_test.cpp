@@ -72,7 +72,8 @@ TEST(Label, PlaceholdersExpandAndBadOnesAreNamed) {
     f.pose = "wave_08.ply";
     f.key = 7;
     std::string out, error;
-    ASSERT_TRUE(expand_label("{frame}/{frames} t={time} {scheme} {pose} {key} {{x}}", &f, out, error));
+    ASSERT_TRUE(
+        expand_label("{frame}/{frames} t={time} {scheme} {pose} {key} {{x}}", &f, out, error));
     EXPECT_EQ(out, "42/61 t=1.400 bezier2 wave_08.ply key 7 {x}");
     f.key = -1;
     ASSERT_TRUE(expand_label("[{key}] é {pose}", &f, out, error));
@@ -85,8 +86,8 @@ TEST(Label, PlaceholdersExpandAndBadOnesAreNamed) {
 
 TEST(Label, DrawnInItsCornerOnPngGifAndVideoOnly) {
     std::string dir = test::scratch_dir("label_corner");
-    const std::vector<std::string> common = {walk_dir(), "--width", "320", "--height", "240",
-                                             "--frames", "6:9"};
+    const std::vector<std::string> common = {walk_dir(), "--width",  "320", "--height",
+                                             "240",      "--frames", "6:9"};
     auto with = [&](std::vector<std::string> more) {
         std::vector<std::string> a = common;
         a.insert(a.end(), more.begin(), more.end());
@@ -114,12 +115,24 @@ TEST(Label, DrawnInItsCornerOnPngGifAndVideoOnly) {
     Image p6 = read_image(dir + "/plain_6.png");
     EXPECT_GT(differences(l6, l7).pixels, differences(p6, read_image(dir + "/plain_7.png")).pixels);
 
-    // The GIF: its first frame carries the label in the same corner.
+    // The GIF: its first frame carries the label in the same corner (the GIF's palette,
+    // chosen per frame, moves other pixels a little: counted apart, with more slack).
     with({"-o", dir + "/plain.gif"});
     with({"-o", dir + "/label.gif", "--label", "frame {frame} {time}s {pose} {key}"});
-    Box g = differences(read_image(dir + "/plain.gif"), read_image(dir + "/label.gif"));
-    EXPECT_GT(g.pixels, 500u);
-    EXPECT_GE(g.y0, 240 * 5 / 6);
+    // In the label's corner the labelled GIF's first frame is the labelled PNG, the plain
+    // GIF the plain PNG (mean difference over the corner).
+    auto corner_mad = [](const Image& a, const Image& b) {
+        double sum = 0;
+        size_t n = 0;
+        for (int y = 240 * 5 / 6; y < 240; ++y)
+            for (int x = 0; x < 160; ++x, ++n)
+                for (int c = 0; c < 3; ++c) sum += std::abs(a.at(x, y)[c] - b.at(x, y)[c]);
+        return sum / double(3 * n);
+    };
+    Image gp = read_image(dir + "/plain.gif"), gl = read_image(dir + "/label.gif");
+    Image pl = read_image(dir + "/label_6.png");
+    EXPECT_LT(corner_mad(gl, pl) * 3, corner_mad(gl, p6));
+    EXPECT_LT(corner_mad(gp, p6) * 3, corner_mad(gp, pl));
 
     // The video: every decoded frame is its labelled PNG (PSNR), the label included.
     if (!test::keybake_has_video() || !test::have_tool("ffmpeg")) return;
@@ -130,8 +143,8 @@ TEST(Label, DrawnInItsCornerOnPngGifAndVideoOnly) {
         Image labelled = read_image(dir + "/label_" + std::to_string(f) + ".png");
         EXPECT_GE(test::psnr_rgb(frames[size_t(f - 6)], labelled), 35) << f;
         EXPECT_GT(test::psnr_rgb(frames[size_t(f - 6)], labelled),
-                  test::psnr_rgb(frames[size_t(f - 6)], read_image(dir + "/plain_" +
-                                                                   std::to_string(f) + ".png")));
+                  test::psnr_rgb(frames[size_t(f - 6)],
+                                 read_image(dir + "/plain_" + std::to_string(f) + ".png")));
     }
 }
 

@@ -52,9 +52,10 @@ struct VideoProbe {
 };
 
 inline VideoProbe probe_video(const std::string& path) {
-    std::string out = command_output("ffprobe -v error -count_frames -select_streams v:0 "
-                                     "-show_streams -show_format -of json " +
-                                     shell_quote(path));
+    std::string out = command_output(
+        "ffprobe -v error -count_frames -select_streams v:0 "
+        "-show_streams -show_format -of json " +
+        shell_quote(path));
     VideoProbe v;
     nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
     if (j.is_discarded() || !j.contains("streams") || j["streams"].empty()) return v;

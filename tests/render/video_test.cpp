@@ -77,7 +77,8 @@ nlohmann::json render_ok(std::vector<std::string> args) {
 void expect_video_matches_pngs(const std::string& dir, const std::string& video,
                                const std::vector<std::string>& args, int width, int height,
                                double min_db = 35) {
-    std::vector<std::string> a = {"-o", dir + "/" + video, "--width", std::to_string(width),
+    std::vector<std::string> a = {"-o",       dir + "/" + video,
+                                  "--width",  std::to_string(width),
                                   "--height", std::to_string(height)};
     a.insert(a.end(), args.begin(), args.end());
     auto j = render_ok(a);
@@ -119,11 +120,14 @@ TEST(Video, Mp4IsH264Yuv420pBt709WithEveryFrameAtTheExactRateAndIndexFirst) {
     EXPECT_EQ(v.color_primaries, "bt709");
     EXPECT_EQ(v.color_transfer, "bt709");
     // Duration exactly 61 / 30 s, in the stream's own time base.
-    EXPECT_EQ(v.duration_ts * v.tb_num * 30, 61 * v.tb_den) << v.duration_ts << " in 1/" << v.tb_den;
+    EXPECT_EQ(v.duration_ts * v.tb_num * 30, 61 * v.tb_den)
+        << v.duration_ts << " in 1/" << v.tb_den;
     EXPECT_NEAR(v.duration, 61.0 / 30, 1e-6);
     // +faststart: the index (moov) before the media data (mdat).
     std::vector<std::string> boxes = test::mp4_top_level_boxes(dir + "/wave.mp4");
-    auto at = [&](const char* t) { return std::find(boxes.begin(), boxes.end(), t) - boxes.begin(); };
+    auto at = [&](const char* t) {
+        return std::find(boxes.begin(), boxes.end(), t) - boxes.begin();
+    };
     ASSERT_LT(at("moov"), int64_t(boxes.size())) << testing::PrintToString(boxes);
     ASSERT_LT(at("mdat"), int64_t(boxes.size())) << testing::PrintToString(boxes);
     EXPECT_LT(at("moov"), at("mdat")) << testing::PrintToString(boxes);
@@ -176,8 +180,8 @@ TEST(Video, TurntablesMatchThePngRender) {
     expect_video_matches_pngs(dir, "turn.mp4", {walk_dir(), "--turntable", "24", "--pose", "2"},
                               256, 192);
     std::string dir2 = test::scratch_dir("video_turntable_animate");
-    expect_video_matches_pngs(dir2, "turn.mp4", {walk_dir(), "--turntable", "30", "--animate"},
-                              256, 192);
+    expect_video_matches_pngs(dir2, "turn.mp4", {walk_dir(), "--turntable", "30", "--animate"}, 256,
+                              192);
 }
 
 TEST(Video, WebmVp9MatchesThePngRender) {
@@ -197,8 +201,9 @@ TEST(Video, WebmVp9MatchesThePngRender) {
 TEST(Video, TransparentWebmCarriesTheAlphaOfThePngRender) {
     KB_NEED_VIDEO_TOOLS();
     std::string dir = test::scratch_dir("video_alpha");
-    const std::vector<std::string> common = {wave_dir(), "--width", "160", "--height", "120",
-                                             "--background", "transparent", "--frames", "20:26"};
+    const std::vector<std::string> common = {wave_dir(),    "--width",  "160",
+                                             "--height",    "120",      "--background",
+                                             "transparent", "--frames", "20:26"};
     std::vector<std::string> a = common;
     a.insert(a.end(), {"-o", dir + "/a.webm"});
     auto j = render_ok(a);
@@ -251,7 +256,7 @@ TEST(Video, BadRequestsAreExitTwoWithOneMessage) {
          "--background transparent: h264 in .mp4 has no alpha channel; alpha needs -o anim.webm"},
         {{"-o", out + "/f_%d.png", "--crf", "20"}, "--crf is for video outputs"},
         {{"-o", out + "/a.gif", "--video-codec", "vp9"}, "--video-codec is for video outputs"},
-        {{"-o", out + "/a.mp4", "--fps", "29.971"}, "--fps 29.971: a video's frame rate"},
+        {{"-o", out + "/a.mp4", "--fps", "29.9713"}, "--fps 29.9713: a video's frame rate"},
         {{"-o", out + "/a.mp4", "--label", "{fram}"}, "unknown placeholder {fram}"},
         {{"-o", out + "/a.mp4", "--label", "{frame"}, "without its '}'"},
         {{"-o", out + "/a.mp4", "--label-corner", "middle"}, "--label-corner"},
@@ -322,8 +327,9 @@ TEST_P(VideoInterrupted, LeavesNoVideoAndNoTemporaryFile) {
         ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(120));
         std::error_code ec;
         for (const auto& e : fs::directory_iterator(dir, ec))
-            writing = writing || (e.path().filename().string().find(".kbtmp") != std::string::npos &&
-                                  e.file_size(ec) > 20000);
+            writing =
+                writing || (e.path().filename().string().find(".kbtmp") != std::string::npos &&
+                            e.file_size(ec) > 20000);
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     kill(job.pid, sig);
@@ -338,8 +344,8 @@ TEST_P(VideoInterrupted, LeavesNoVideoAndNoTemporaryFile) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, VideoInterrupted, ::testing::Values(SIGINT, SIGTERM),
-                         [](const auto& info) {
-                             return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM");
+                         [](const auto& param_info) {
+                             return std::string(param_info.param == SIGINT ? "SIGINT" : "SIGTERM");
                          });
 
 }  // namespace
