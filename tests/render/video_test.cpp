@@ -274,6 +274,31 @@ TEST(Video, BadRequestsAreExitTwoWithOneMessage) {
     EXPECT_TRUE(fs::is_empty(out));
 }
 
+TEST(Video, PeakMemoryDoesNotGrowWithFrameCount) {
+    KB_NEED_VIDEO_TOOLS();
+    // 61 and 601 frames of a 20k-vertex character at 320x180 into one MP4: frames go through
+    // a bounded queue to the encoder, so the longer run holds no more than the shorter one
+    // (x264's lookahead, a few frames, is full by frame 61).
+    static std::string dir = [] {
+        FigureOptions o;
+        o.keyframes = 3;
+        o.target_vertices = 20000;
+        return write_poses("video_memory_poses", make_figure_poses(o));
+    }();
+    auto run = [&](const char* fps) {
+        std::string out = test::scratch_dir(std::string("video_memory_") + fps);
+        auto r = run_keybake({"render", dir, "-o", out + "/m.mp4", "--fps", fps, "--width", "320",
+                              "--height", "180", "--samples", "1", "-q"});
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(test::probe_video(out + "/m.mp4").frames, std::stoll(fps) * 4 / 10 + 1);
+        fs::remove_all(out);
+        return r.max_rss_kib;
+    };
+    long small = run("150"), large = run("1500");  // 61 vs 601 frames
+    EXPECT_GT(small, 0);
+    EXPECT_LT(std::abs(large - small), 16 * 1024) << small << " KiB vs " << large << " KiB";
+}
+
 // A running keybake, stopped by the test.
 struct Background {
     pid_t pid = -1;
