@@ -8,7 +8,9 @@
 #include "core/error.h"
 #include "core/suggest.h"
 #include "io/output_formats.h"
+#ifdef KEYBAKE_HAS_RENDER
 #include "render/video_settings.h"
+#endif
 
 namespace {
 
@@ -23,7 +25,7 @@ std::string version_text() {
 #ifndef KEYBAKE_HAS_RENDER
         if (f.command == kb::OutputCommand::render) continue;
 #endif
-#ifndef KEYBAKE_HAS_VIDEO
+#if defined(KEYBAKE_HAS_RENDER) && !defined(KEYBAKE_HAS_VIDEO)
         if (kb::is_video_format(f.name)) continue;
 #endif
         s += std::string(first ? " " : ", ") + f.name;

@@ -138,8 +138,9 @@ int run_render(const RenderFlags& s) {
         page.path = s.html;
         page.format = job.format;
         page.contact_sheet = s.contact_sheet;
-        for (const std::string& o : report.outputs)
-            if (o != s.contact_sheet) page.outputs.push_back(o);
+        // Every frame of the range, those kept by --skip-existing too.
+        page.outputs = output_names(*find_output_format(job.output_path, OutputCommand::render),
+                                    job.output_path, job.pattern, job.range);
         VideoRate r = video_rate(timeline.fps);
         page.fps_num = r.num > 0 ? r.num : int(std::lround(timeline.fps));
         page.fps_den = r.num > 0 ? r.den : 1;

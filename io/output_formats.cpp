@@ -110,8 +110,8 @@ std::string unknown_output_message(const std::string& path, OutputCommand comman
         if (f.command == command) extensions.push_back(f.extension);
     std::string ext = lower_extension(path);
     std::string hint = ext.empty() ? "" : did_you_mean(ext, extensions);
-    return path + ": unknown " + (command == C::bake ? "output" : "image") + " type" + hint +
-           " (use " + output_examples(command) + ")";
+    return path + ": unknown " + (command == C::bake ? "output" : "render output") + " type" +
+           hint + " (use " + output_examples(command) + ")";
 }
 
 std::optional<FramePattern> output_pattern(const OutputFormat& format, const std::string& path) {

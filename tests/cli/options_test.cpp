@@ -77,7 +77,7 @@ TEST(OutputFormats, MessagesListTheTable) {
     for (const OutputFormat& f : output_formats())
         EXPECT_EQ(m.find(f.example) != std::string::npos, f.command == OutputCommand::bake) << m;
     EXPECT_EQ(unknown_output_message("x.jpg", OutputCommand::render),
-              "x.jpg: unknown image type (use frames/frame_%04d.png, still.png, anim.gif, "
+              "x.jpg: unknown render output type (use frames/frame_%04d.png, still.png, anim.gif, "
               "turntable.mp4, anim.mov or anim.webm)");
     EXPECT_EQ(
         output_examples(OutputCommand::render, " | ", " | "),
@@ -293,10 +293,12 @@ TEST(PlanRender, ChecksBeforeAnyPoseIsRead) {
         return input_error([&] { plan_render(f); });
     };
     EXPECT_EQ(with([](RenderFlags& f) { f.output.clear(); }),
-              "nothing to render: give -o OUT (frames/frame_%04d.png, still.png or anim.gif) "
+              "nothing to render: give -o OUT (frames/frame_%04d.png, still.png, anim.gif, "
+              "turntable.mp4, anim.mov or anim.webm) "
               "and/or --contact-sheet sheet.png");
     EXPECT_EQ(with([](RenderFlags& f) { f.output = "a.jpg"; }),
-              "a.jpg: unknown image type (use frames/frame_%04d.png, still.png or anim.gif)");
+              "a.jpg: unknown render output type (use frames/frame_%04d.png, still.png, anim.gif, "
+              "turntable.mp4, anim.mov or anim.webm)");
     EXPECT_EQ(with([](RenderFlags& f) { f.shading = "flt"; }),
               "--shading flt: expected smooth or flat (did you mean \"flat\"?)");
     EXPECT_EQ(with([](RenderFlags& f) { f.png_filter = "peath"; }),
@@ -367,7 +369,8 @@ TEST(PlanRender, FitToPosesChecksPoseTimeAndStill) {
     RenderFlags seq = render_flags("still.png");  // 13 frames into one image
     job = plan_render(seq);
     EXPECT_EQ(input_error([&] { fit_render_to_poses(job, seq, poses, timeline); }),
-              "still.png: 13 frames need a frame number field, e.g. frame_%04d.png (or anim.gif)");
+              "still.png: 13 frames need a frame number field, e.g. frame_%04d.png (or anim.gif, "
+              "turntable.mp4)");
     seq.timing.frames = "12";
     job = plan_render(seq);
     fit_render_to_poses(job, seq, poses, timeline);

@@ -74,7 +74,7 @@ void expect_offline_page(const std::string& html) {
     EXPECT_EQ(text.find("src=\"/"), std::string::npos) << "outputs by relative paths";
 }
 
-TEST(VideoReviewPage, ChromiumPlaysTheVideoOfflineAndSeesEveryFrame) {
+TEST(VideoReviewPage, ChromiumPlaysTheVideoOfflineAndReportsDurationAndFrames) {
     if (!test::keybake_has_video()) GTEST_SKIP() << "built without video";
     if (chromium().empty()) GTEST_SKIP() << "chromium not installed (install-test-deps.sh)";
     std::string dir = test::scratch_dir("review_video");

@@ -333,7 +333,7 @@ struct Background {
 
 class VideoInterrupted : public ::testing::TestWithParam<int> {};
 
-TEST_P(VideoInterrupted, LeavesNoVideoAndNoTemporaryFile) {
+TEST_P(VideoInterrupted, LeavesNoPartialVideoNoTemporaryAndThePreviousOne) {
     KB_NEED_VIDEO_TOOLS();
     const int sig = GetParam();
     static std::string poses = [] {
@@ -343,9 +343,12 @@ TEST_P(VideoInterrupted, LeavesNoVideoAndNoTemporaryFile) {
         return write_poses("video_int_poses", make_figure_poses(o));
     }();
     std::string dir = test::scratch_dir(std::string("video_int_") + (sig == SIGINT ? "i" : "t"));
-    // 601 frames at 640x360: long enough that the signal comes while the video is written.
+    test::write_file(dir + "/anim.mp4", "the previous video");  // must survive the interruption
+    // 1201 frames at 640x360, lossless (--crf 0: frames of tens of kB, so the file grows as
+    // it is written, past libavformat's 32 kB buffer): the signal comes while the video is
+    // written, once the encoder has put frames into the temporary file.
     Background job({"render", poses, "-o", dir + "/anim.mp4", "--width", "640", "--height", "360",
-                    "--fps", "300", "-q"},
+                    "--fps", "3000", "--crf", "0", "-q"},
                    dir + ".stderr");
     auto start = std::chrono::steady_clock::now();
     for (bool writing = false; !writing;) {
@@ -354,7 +357,7 @@ TEST_P(VideoInterrupted, LeavesNoVideoAndNoTemporaryFile) {
         for (const auto& e : fs::directory_iterator(dir, ec))
             writing =
                 writing || (e.path().filename().string().find(".kbtmp") != std::string::npos &&
-                            e.file_size(ec) > 20000);
+                            e.file_size(ec) > 200000);
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     kill(job.pid, sig);
@@ -364,7 +367,8 @@ TEST_P(VideoInterrupted, LeavesNoVideoAndNoTemporaryFile) {
     EXPECT_NE(message.find("Interrupted"), std::string::npos) << message;
     std::vector<std::string> left;
     for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
-    EXPECT_TRUE(left.empty()) << "left behind: " << testing::PrintToString(left);
+    EXPECT_EQ(left, std::vector<std::string>{"anim.mp4"}) << "no temporary left behind";
+    EXPECT_EQ(test::read_file(dir + "/anim.mp4"), "the previous video");
     fs::remove_all(dir);
 }
 
