@@ -66,6 +66,14 @@ const OutputFormat kFormats[] = {
      false, nullptr},
     {"gif", ".gif", "anim.gif", "one looping animated GIF", C::render, F::one, true, false, false,
      nullptr},
+    {"mp4", ".mp4", "turntable.mp4",
+     "MP4 video: H.264 (or --video-codec vp9), yuv420p BT.709, index first (+faststart)", C::render,
+     F::one, true, false, false, nullptr},
+    {"mov", ".mov", "anim.mov", "QuickTime video: H.264, yuv420p BT.709, index first", C::render,
+     F::one, true, false, false, nullptr},
+    {"webm", ".webm", "anim.webm",
+     "WebM video: VP9, yuv420p BT.709 (with alpha for --background transparent)", C::render, F::one,
+     true, false, false, nullptr},
 };
 
 }  // namespace
@@ -102,8 +110,8 @@ std::string unknown_output_message(const std::string& path, OutputCommand comman
         if (f.command == command) extensions.push_back(f.extension);
     std::string ext = lower_extension(path);
     std::string hint = ext.empty() ? "" : did_you_mean(ext, extensions);
-    return path + ": unknown " + (command == C::bake ? "output" : "image") + " type" + hint +
-           " (use " + output_examples(command) + ")";
+    return path + ": unknown " + (command == C::bake ? "output" : "render output") + " type" +
+           hint + " (use " + output_examples(command) + ")";
 }
 
 std::optional<FramePattern> output_pattern(const OutputFormat& format, const std::string& path) {

@@ -13,6 +13,10 @@
 #   python3-pytest               the Python module's tests (tests/python/test_module.py)
 #   blender                      the Blender add-on's test, in Blender 3.4 itself, headless
 #                                (tests/python/blender_addon_test.sh)
+#   ffmpeg                       ffprobe and ffmpeg read back the videos keybake render writes
+#                                (frame count, rate, colour tags; frames decoded for PSNR)
+#   chromium                     the review page (--html) opened headless and offline, its
+#                                video played, a screenshot taken
 #   slurm-wlm, munge             a single-node Slurm (scripts/slurm-local.sh) for the farm
 #                                test (tests/farm/slurm_farm_test.sh: docs/farm.md's job array)
 # Safe to re-run: it installs only what is missing. Needs root (or sudo) when a Debian
@@ -24,7 +28,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 "$here/install-deps.sh"
 
 packages=(libgtest-dev libtinygltf-dev clang libclang-rt-14-dev slurm-wlm munge python3-pytest
-  blender)
+  blender ffmpeg chromium)
 mapfile -t missing < <(missing_packages "${packages[@]}")
 command -v python3 >/dev/null 2>&1 || missing+=(python3)
 { command -v npm >/dev/null 2>&1 && command -v node >/dev/null 2>&1; } || missing+=(nodejs npm)
