@@ -53,6 +53,12 @@ struct Interrupted {
 // Throws InputError, UnavailableError, OutputError, Interrupted.
 nlohmann::json run_bake(const BakeFlags& s, PoseSet* poses, const RunHooks& hooks);
 
+#ifdef KEYBAKE_HAS_RENDER
+struct RenderFlags;
+// keybake render as a function, as run_bake (cli/render_command.cpp; Python's keybake.render).
+nlohmann::json run_render(const RenderFlags& s, PoseSet* poses, const RunHooks& hooks);
+#endif
+
 // The backend for that choice, blending the pose set (which must outlive it). When the
 // poses do not fit in device memory: with auto, the CPU backend (device.cuda and .note
 // updated, a warning printed unless device.quiet); with cuda, UnavailableError.

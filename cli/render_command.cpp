@@ -33,39 +33,38 @@ namespace {
 
 // --dry-run: the keyframes, the frames and the files a run would write; nothing is written
 // and no renderer is loaded.
-void print_render_dry_run(const RenderFlags& s, const RenderJob& job, const PoseSet& poses,
-                          const Timeline& timeline, int64_t total_frames,
-                          const std::vector<std::string>& outputs) {
+nlohmann::json render_dry_run(const RenderFlags& s, const RenderJob& job, const PoseSet& poses,
+                              const Timeline& timeline, int64_t total_frames,
+                              const std::vector<std::string>& outputs) {
     const char* what = s.turntable > 0 ? "turntable" : job.still ? "still" : "sequence";
-    if (s.json) {
-        nlohmann::json j = {{"dry_run", true},
-                            {"keyframes", dry_run_keyframes_json(poses, timeline)},
-                            {"render", what},
-                            {"frames", job.format.empty() ? 0 : job.range.count()},
-                            {"first_frame", job.range.first},
-                            {"last_frame", job.range.last - 1},
-                            {"total_frames", total_frames},
-                            {"fps", timeline.fps},
-                            {"scheme", scheme_name(job.scheme)},
-                            {"width", s.width},
-                            {"height", s.height},
-                            {"vertices", poses.vertex_count()},
-                            {"faces", poses.face_count()},
-                            {"outputs", outputs}};
-        std::printf("%s\n", j.dump().c_str());
-        return;
-    }
+    nlohmann::json j = {{"dry_run", true},
+                        {"keyframes", dry_run_keyframes_json(poses, timeline)},
+                        {"render", what},
+                        {"frames", job.format.empty() ? 0 : job.range.count()},
+                        {"first_frame", job.range.first},
+                        {"last_frame", job.range.last - 1},
+                        {"total_frames", total_frames},
+                        {"fps", timeline.fps},
+                        {"scheme", scheme_name(job.scheme)},
+                        {"width", s.width},
+                        {"height", s.height},
+                        {"vertices", poses.vertex_count()},
+                        {"faces", poses.face_count()},
+                        {"outputs", outputs}};
+    if (s.json) return j;
     print_dry_run_keyframes(poses, timeline);
     std::printf("%s: frames %lld..%lld (%lld of %lld) at %dx%d, scheme %s\n", what,
                 (long long)job.range.first, (long long)job.range.last - 1,
                 (long long)job.range.count(), (long long)total_frames, s.width, s.height,
                 scheme_name(job.scheme));
     print_dry_run_outputs(outputs);
+    return j;
 }
 
-int run_render(const RenderFlags& s) {
+}  // namespace
+
+nlohmann::json run_render(const RenderFlags& s, PoseSet* given_poses, const RunHooks& run_hooks) {
     auto start = std::chrono::steady_clock::now();
-    install_stop_handlers();
 
     // Everything that can be checked before reading the poses is checked first.
     RenderJob job = plan_render(s);
@@ -84,10 +83,12 @@ int run_render(const RenderFlags& s) {
     }
 
     ThreadPool pool(s.threads);
-    std::vector<std::string> paths =
-        input_paths(s.inputs, s.ext, {s.output, s.contact_sheet, s.html});
     std::vector<std::string> warnings;
-    PoseSet poses = load_poses(paths, pool, warnings);
+    PoseSet read;
+    if (!given_poses)
+        read = load_poses(input_paths(s.inputs, s.ext, {s.output, s.contact_sheet, s.html}), pool,
+                          warnings);
+    PoseSet& poses = given_poses ? *given_poses : read;
     choose_texture(poses, "", s.no_texture, warnings);
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
     const int64_t count = timeline.frame_count();
@@ -101,10 +102,7 @@ int run_render(const RenderFlags& s) {
                                job.output_path, job.pattern, job.range);
     if (!s.contact_sheet.empty()) outputs.push_back(s.contact_sheet);
     if (!s.html.empty()) outputs.push_back(s.html);
-    if (s.dry_run) {
-        print_render_dry_run(s, job, poses, timeline, total_frames, outputs);
-        return 0;
-    }
+    if (s.dry_run) return render_dry_run(s, job, poses, timeline, total_frames, outputs);
     // --skip-existing: frame images already there (complete: writes are atomic) are kept.
     std::map<int64_t, std::string> existing;
     if (s.skip_existing) existing = existing_frame_files(*job.pattern);
@@ -117,13 +115,16 @@ int run_render(const RenderFlags& s) {
     job.poses = &poses;
     job.timeline = &timeline;
     job.backend = backend.get();
-    job.cancel = &stop_signal();
+    job.cancel = run_hooks.cancel;
     Progress progress(!s.quiet && isatty(2), "rendering");
-    job.progress = [&](int64_t done, int64_t total) { progress.update(done, total); };
+    job.progress = [&](int64_t done, int64_t total) {
+        progress.update(done, total);
+        if (run_hooks.poll) run_hooks.poll();
+    };
     RenderReport report;
     render(render_abi(), job, report);
     progress.clear();
-    if (report.cancelled) return report_interrupted(report.cancelled, report.outputs.size());
+    if (report.cancelled) throw Interrupted{report.cancelled, report.outputs.size()};
     warnings.insert(warnings.end(), report.warnings.begin(), report.warnings.end());
     for (const auto& w : warnings) print_warning(s.quiet, w);
     const int64_t frames = job.format.empty() ? 0 : job.range.count() - kept;
@@ -204,51 +205,46 @@ int run_render(const RenderFlags& s) {
                      report.encode_seconds,
                      s.output.empty() ? s.contact_sheet.c_str() : s.output.c_str(),
                      kept ? (" (" + std::to_string(kept) + " already there, kept)").c_str() : "");
-    if (s.json) {
-        nlohmann::json j = {{"frames", frames},
-                            {"first_frame", job.range.first},
-                            {"total_frames", total_frames},
-                            {"kept_existing", kept},
-                            {"turntable", s.turntable},
-                            {"width", s.width},
-                            {"height", s.height},
-                            {"samples", report.samples},
-                            {"vertices", poses.vertex_count()},
-                            {"faces", poses.face_count()},
-                            {"triangles", report.triangles},
-                            {"keyframes", poses.keyframe_count()},
-                            {"inputs", poses.names},
-                            {"fps", timeline.fps},
-                            {"scheme", scheme_name(job.scheme)},
-                            {"device", backend->name()},
-                            {"device_note", device.note},
-                            {"threads", pool.thread_count()},
-                            {"gl_version", report.gl_version},
-                            {"gl_renderer", report.gl_renderer},
-                            {"gl_profile", report.core_profile ? "core" : "compatibility"},
-                            {"outputs", report.outputs},
-                            {"warnings", warnings},
-                            {"label", s.label},
-                            {"seconds",
-                             {{"read", read_seconds},
-                              {"bounds", report.bounds_seconds},
-                              {"blend", report.blend_seconds},
-                              {"render", report.render_seconds},
-                              {"encode", report.encode_seconds},
-                              {"total", total}}}};
-        if (video)
-            j["video"] = {{"codec", job.video.codec},
-                          {"encoder", report.video_encoder},
-                          {"crf", crf},
-                          {"pix_fmt", job.video.alpha ? "yuva420p" : "yuv420p"},
-                          {"frame_rate", rate}};
-        if (!report.font.empty()) j["font"] = report.font;
-        std::printf("%s\n", j.dump().c_str());
-    }
-    return 0;
+    nlohmann::json j = {{"frames", frames},
+                        {"first_frame", job.range.first},
+                        {"total_frames", total_frames},
+                        {"kept_existing", kept},
+                        {"turntable", s.turntable},
+                        {"width", s.width},
+                        {"height", s.height},
+                        {"samples", report.samples},
+                        {"vertices", poses.vertex_count()},
+                        {"faces", poses.face_count()},
+                        {"triangles", report.triangles},
+                        {"keyframes", poses.keyframe_count()},
+                        {"inputs", poses.names},
+                        {"fps", timeline.fps},
+                        {"scheme", scheme_name(job.scheme)},
+                        {"device", backend->name()},
+                        {"device_note", device.note},
+                        {"threads", pool.thread_count()},
+                        {"gl_version", report.gl_version},
+                        {"gl_renderer", report.gl_renderer},
+                        {"gl_profile", report.core_profile ? "core" : "compatibility"},
+                        {"outputs", report.outputs},
+                        {"warnings", warnings},
+                        {"label", s.label},
+                        {"seconds",
+                         {{"read", read_seconds},
+                          {"bounds", report.bounds_seconds},
+                          {"blend", report.blend_seconds},
+                          {"render", report.render_seconds},
+                          {"encode", report.encode_seconds},
+                          {"total", total}}}};
+    if (video)
+        j["video"] = {{"codec", job.video.codec},
+                      {"encoder", report.video_encoder},
+                      {"crf", crf},
+                      {"pix_fmt", job.video.alpha ? "yuva420p" : "yuv420p"},
+                      {"frame_rate", rate}};
+    if (!report.font.empty()) j["font"] = report.font;
+    return j;
 }
-
-}  // namespace
 
 Command add_render_command(CLI::App& app) {
     auto s = std::make_shared<RenderFlags>();
@@ -377,7 +373,14 @@ Command add_render_command(CLI::App& app) {
     return {cmd, [s, cmd] {
                 s->given = given_flags(*cmd);
                 s->timing.duration_given = s->given.count("--duration") > 0;
-                return run_render(*s);
+                install_stop_handlers();
+                try {
+                    nlohmann::json j = run_render(*s, nullptr, {&stop_signal()});
+                    if (s->json) std::printf("%s\n", j.dump().c_str());
+                } catch (const Interrupted& i) {
+                    return report_interrupted(i.signal, i.files_kept);
+                }
+                return 0;
             }};
 }
 

@@ -13,16 +13,22 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cli/command.h"
 #include "core/bake.h"
 #include "core/error.h"
 #include "core/schemes.h"
+#include "core/suggest.h"
 #include "core/thread_pool.h"
 #include "io/inputs.h"
+#ifdef KEYBAKE_HAS_RENDER
+#include "cli/render_options.h"
+#endif
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -520,6 +526,156 @@ py::object write_outputs(const py::object& poses, const py::object& output,
     return result;
 }
 
+#ifdef KEYBAKE_HAS_RENDER
+// keybake.render(poses, output, **options): each option is the render flag of its name
+// (width=640 is --width 640, camera_distance is --camera-distance), given as on the command
+// line, so the same checks apply.
+struct RenderOption {
+    const char* name;
+    void (*set)(RenderFlags&, const py::handle&);
+};
+
+template <class T>
+T option_value(const py::handle& h, const char* name) {
+    try {
+        if constexpr (std::is_same_v<T, bool>) {
+            if (!py::isinstance<py::bool_>(h)) throw py::cast_error();
+        } else if constexpr (std::is_integral_v<T>) {
+            if (py::isinstance<py::bool_>(h) || !py::isinstance<py::int_>(h))
+                throw py::cast_error();
+        }
+        if constexpr (std::is_same_v<T, std::string>)
+            if (!py::isinstance<py::str>(h)) return path_string(h);
+        return h.cast<T>();
+    } catch (const py::cast_error&) {
+        throw InputError(std::string(name) + "=" + std::string(py::str(py::repr(h))) +
+                         ": expected " +
+                         (std::is_same_v<T, bool>       ? "True or False"
+                          : std::is_integral_v<T>       ? "a whole number"
+                          : std::is_floating_point_v<T> ? "a number"
+                                                        : "a string"));
+    }
+}
+
+#define KB_OPTION(field)                                                                          \
+    RenderOption {                                                                                \
+#field, [](RenderFlags & f,                                                               \
+                   const py::handle& h) { f.field = option_value<decltype(f.field)>(h, #field); } \
+    }
+const RenderOption kRenderOptions[] = {
+    KB_OPTION(contact_sheet),
+    KB_OPTION(scheme),
+    KB_OPTION(device),
+    KB_OPTION(threads),
+    KB_OPTION(no_texture),
+    KB_OPTION(skip_existing),
+    KB_OPTION(dry_run),
+    KB_OPTION(quiet),
+    KB_OPTION(width),
+    KB_OPTION(height),
+    KB_OPTION(samples),
+    KB_OPTION(background),
+    KB_OPTION(shading),
+    KB_OPTION(wireframe),
+    KB_OPTION(up),
+    KB_OPTION(fov),
+    KB_OPTION(azimuth),
+    KB_OPTION(elevation),
+    KB_OPTION(camera_distance),
+    KB_OPTION(turntable),
+    KB_OPTION(animate),
+    KB_OPTION(time),
+    KB_OPTION(pose),
+    KB_OPTION(png_compression),
+    KB_OPTION(png_filter),
+    KB_OPTION(encode_threads),
+    KB_OPTION(sheet_cell),
+    KB_OPTION(sheet_columns),
+    KB_OPTION(video_codec),
+    KB_OPTION(crf),
+    KB_OPTION(label),
+    KB_OPTION(label_corner),
+    KB_OPTION(html),
+    {"fps",
+     [](RenderFlags& f, const py::handle& h) { f.timing.fps = option_value<double>(h, "fps"); }},
+    {"duration",
+     [](RenderFlags& f, const py::handle& h) {
+         f.timing.duration = option_value<double>(h, "duration");
+         f.timing.duration_given = true;
+     }},
+    {"times",
+     [](RenderFlags& f, const py::handle& h) {
+         f.timing.times = times_text(h.cast<std::vector<double>>());
+     }},
+    {"frames",
+     [](RenderFlags& f, const py::handle& h) {
+         f.timing.frames = frames_text(py::reinterpret_borrow<py::object>(h));
+     }},
+};
+#undef KB_OPTION
+
+py::object render_outputs(const py::object& poses, const py::object& output, py::kwargs options) {
+    RenderFlags s;
+    Poses given;
+    if (py::isinstance<PoseSet>(poses))
+        given = poses.cast<Poses>();
+    else
+        s.inputs = path_list(poses);
+    if (!output.is_none()) s.output = path_string(output);
+    s.quiet = true;
+    std::vector<std::string> names;
+    for (const RenderOption& o : kRenderOptions) names.push_back(o.name);
+    for (auto [key, value] : options) {
+        const std::string name = py::str(key);
+        const RenderOption* option = nullptr;
+        for (const RenderOption& o : kRenderOptions)
+            if (name == o.name) option = &o;
+        if (!option)
+            throw InputError("render: no option " + name + did_you_mean(name, names) +
+                             " (the options are the flags of keybake render, e.g. "
+                             "camera_distance for --camera-distance)");
+        if (value.is_none()) continue;  // None: not given
+        option->set(s, value);
+        std::string flag = "--" + name;
+        for (char& c : flag)
+            if (c == '_') c = '-';
+        s.given.insert(flag);
+    }
+    s.json = true;
+
+    Interruption stop;
+    RunHooks hooks{&stop.cancel, [&stop] { stop.poll(); }};
+    nlohmann::json summary;
+    static std::mutex one_render;  // one render at a time per process (one OSMesa thread)
+    try {
+        py::gil_scoped_release nogil;
+        std::lock_guard<std::mutex> lock(one_render);
+        if (!given) {
+            summary = run_render(s, nullptr, hooks);
+        } else {
+            std::vector<float> uvs = given->uvs;
+            std::string texture_path = given->texture;
+            struct Restore {
+                PoseSet& set;
+                std::vector<float>& uvs;
+                std::string& texture;
+                ~Restore() {
+                    set.uvs.swap(uvs);
+                    set.texture.swap(texture);
+                }
+            } restore{*given, uvs, texture_path};
+            summary = run_render(s, given.get(), hooks);
+        }
+    } catch (const Interrupted&) {
+        stop.raise();
+    }
+    py::object result = json_to_python(summary);
+    if (s.quiet && result.contains("warnings"))
+        warn_all(result["warnings"].cast<std::vector<std::string>>());
+    return result;
+}
+#endif
+
 }  // namespace
 }  // namespace kb
 
@@ -684,6 +840,18 @@ keybake bake writes, from the same engine (device "auto", "cpu" or "cuda").)doc"
 An iterator over the frames of the bake, one at a time: (frame_index, time, positions), each
 positions a new (vertices, 3) float32 array. Memory does not grow with the frame count.)doc");
 
+#ifdef KEYBAKE_HAS_RENDER
+    m.attr("has_render") = true;
+    m.def("render", &render_outputs, "poses"_a, "output"_a = py::none(), R"doc(
+Renders what `keybake render POSES -o OUTPUT` renders (PNG frames, a GIF, MP4/WebM video, a
+contact sheet, a review page), through the same renderer plugin, and returns the summary
+`keybake render --json` prints, as a dict. poses: a keybake.Poses, or paths. Every other
+option is the render flag of its name: width=640 is --width 640, camera_distance=3 is
+--camera-distance 3, turntable=120, animate=True, label="{frame}", contact_sheet="sheet.png",
+fps, duration, times, frames as in bake(). None leaves an option out. Raises as write().)doc");
+#else
+    m.attr("has_render") = false;
+#endif
     m.def("write", &write_outputs, "poses"_a, "output"_a, "scheme"_a = "bezier2", "fps"_a = 30.0,
           "duration"_a = py::none(), "times"_a = py::none(), "frames"_a = py::none(),
           "time"_a = py::none(), "device"_a = "auto", "threads"_a = py::none(),

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <malloc.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <string>
@@ -29,6 +30,22 @@ void* load_plugin() {
         places.push_back(exe.parent_path() / "keybake-render.so");
         places.push_back(exe.parent_path().parent_path() / "lib" / "keybake" / "keybake-render.so");
     }
+    // Loaded by Python (import keybake): beside the build's binary (build/python/keybake/ ->
+    // build/), or the install's lib/keybake/ (P/lib/python3.X/site-packages/keybake/ ->
+    // P/lib/keybake/). KEYBAKE_RENDER_PLUGIN names the file for any other layout.
+    Dl_info self = {};
+    if (dladdr(reinterpret_cast<void*>(&load_plugin), &self) && self.dli_fname) {
+        std::error_code same_ec;
+        std::filesystem::path lib = std::filesystem::absolute(self.dli_fname, ec);
+        if (!ec && !std::filesystem::equivalent(lib, exe, same_ec)) {
+            std::filesystem::path dir = lib.parent_path();
+            places.push_back(dir.parent_path().parent_path() / "keybake-render.so");
+            places.push_back(dir.parent_path().parent_path().parent_path().parent_path() /
+                             "keybake" / "keybake-render.so");
+        }
+    }
+    if (const char* given = std::getenv("KEYBAKE_RENDER_PLUGIN"); given && *given)
+        places.insert(places.begin(), given);
     std::string tried;
     for (const auto& path : places) {
         if (!std::filesystem::exists(path)) {

@@ -68,6 +68,12 @@ if(TARGET keybake_python)
                    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KEYBAKE_BIN=$<TARGET_FILE:keybake>")
+  # keybake.render: the renderer plugin from Python, the CLI's bytes (skips without it).
+  add_test(NAME Python.Render
+           COMMAND ${KEYBAKE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_render.py)
+  set_tests_properties(Python.Render PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KEYBAKE_BIN=$<TARGET_FILE:keybake>")
   # The Blender add-on (blender/keybake_blender.py) in Blender 3.4, headless: installed from
   # its file, the operator run on a pose set built in code, the evaluated mesh against
   # keybake.bake. Skips (77) where Blender is not installed.

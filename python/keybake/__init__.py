@@ -24,6 +24,7 @@ from ._keybake import (  # noqa: F401  (the public API)
     degree,
     frames,
     has_cuda,
+    has_render,
     key_times,
     read_poses,
     schemes,
@@ -33,12 +34,19 @@ from ._keybake import (  # noqa: F401  (the public API)
     write,
 )
 
+if has_render:
+    from ._keybake import render  # noqa: F401
+
+    __all__ = ["render"]
+else:
+    __all__ = []
+
 # Shown as keybake.InputError (not keybake._keybake.InputError) in tracebacks and help().
 for _cls in (FrameIterator, InputError, Poses, UnavailableError):
     _cls.__module__ = __name__
 del _cls
 
-__all__ = [
+__all__ += [
     "FrameIterator",
     "InputError",
     "Poses",
@@ -48,6 +56,7 @@ __all__ = [
     "degree",
     "frames",
     "has_cuda",
+    "has_render",
     "key_times",
     "read_poses",
     "schemes",

@@ -128,3 +128,10 @@ def write(
     dry_run: bool = False,
     quiet: bool = True,
 ) -> dict[str, Any]: ...
+
+has_render: bool
+
+def render(poses: Union[Poses, Paths], output: Optional[PathLike] = None, **options: Any) -> dict[str, Any]:
+    """keybake render POSES -o OUTPUT with each option the render flag of its name
+    (width=640 is --width 640, camera_distance=3 is --camera-distance 3); returns the
+    --json summary. Only when has_render (the renderer was built)."""
