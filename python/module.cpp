@@ -455,6 +455,42 @@ py::object json_to_python(const nlohmann::json& j) {
     return py::module_::import("json").attr("loads")(j.dump());
 }
 
+// Runs a command (run_bake, run_render) on `given` (null: it reads its inputs) with the GIL
+// released and Ctrl-C polled, one at a time under `serial` when set; returns its summary as
+// a dict, its warnings issued as UserWarning when `quiet` (else it printed them). The run
+// may drop the texture (--no-texture, an unreadable one): the caller's Poses keep theirs.
+template <class Command>
+py::object run_command(const Poses& given, bool quiet, std::mutex* serial, Command command) {
+    Interruption stop;
+    RunHooks hooks{&stop.cancel, [&stop] { stop.poll(); }};
+    nlohmann::json summary;
+    try {
+        py::gil_scoped_release nogil;
+        std::unique_lock<std::mutex> lock;
+        if (serial) lock = std::unique_lock<std::mutex>(*serial);
+        if (!given) {
+            summary = command(nullptr, hooks);
+        } else {
+            struct Restore {
+                PoseSet& set;
+                std::vector<float> uvs;
+                std::string texture;
+                ~Restore() {
+                    set.uvs.swap(uvs);
+                    set.texture.swap(texture);
+                }
+            } restore{*given, given->uvs, given->texture};
+            summary = command(given.get(), hooks);
+        }
+    } catch (const Interrupted&) {
+        stop.raise();
+    }
+    py::object result = json_to_python(summary);
+    if (quiet && result.contains("warnings"))
+        warn_all(result["warnings"].cast<std::vector<std::string>>());
+    return result;
+}
+
 py::object write_outputs(const py::object& poses, const py::object& output,
                          const std::string& scheme, double fps, std::optional<double> duration,
                          const std::optional<std::vector<double>>& times, const py::object& frames,
@@ -494,36 +530,8 @@ py::object write_outputs(const py::object& poses, const py::object& output,
     s.json = true;  // nothing on stdout: the summary is returned
     s.quiet = quiet;
 
-    Interruption stop;
-    RunHooks hooks{&stop.cancel, [&stop] { stop.poll(); }};
-    nlohmann::json summary;
-    try {
-        py::gil_scoped_release nogil;
-        if (!given) {
-            summary = run_bake(s, nullptr, hooks);
-        } else {
-            // The run may drop the texture (--no-texture, an unreadable one): the caller's
-            // Poses keep theirs.
-            std::vector<float> uvs = given->uvs;
-            std::string texture_path = given->texture;
-            struct Restore {
-                PoseSet& set;
-                std::vector<float>& uvs;
-                std::string& texture;
-                ~Restore() {
-                    set.uvs.swap(uvs);
-                    set.texture.swap(texture);
-                }
-            } restore{*given, uvs, texture_path};
-            summary = run_bake(s, given.get(), hooks);
-        }
-    } catch (const Interrupted&) {
-        stop.raise();
-    }
-    py::object result = json_to_python(summary);
-    if (quiet && result.contains("warnings"))  // else run_bake printed them
-        warn_all(result["warnings"].cast<std::vector<std::string>>());
-    return result;
+    return run_command(given, quiet, nullptr,
+                       [&s](PoseSet* p, const RunHooks& h) { return run_bake(s, p, h); });
 }
 
 #ifdef KEYBAKE_HAS_RENDER
@@ -643,36 +651,9 @@ py::object render_outputs(const py::object& poses, const py::object& output, py:
     }
     s.json = true;
 
-    Interruption stop;
-    RunHooks hooks{&stop.cancel, [&stop] { stop.poll(); }};
-    nlohmann::json summary;
     static std::mutex one_render;  // one render at a time per process (one OSMesa thread)
-    try {
-        py::gil_scoped_release nogil;
-        std::lock_guard<std::mutex> lock(one_render);
-        if (!given) {
-            summary = run_render(s, nullptr, hooks);
-        } else {
-            std::vector<float> uvs = given->uvs;
-            std::string texture_path = given->texture;
-            struct Restore {
-                PoseSet& set;
-                std::vector<float>& uvs;
-                std::string& texture;
-                ~Restore() {
-                    set.uvs.swap(uvs);
-                    set.texture.swap(texture);
-                }
-            } restore{*given, uvs, texture_path};
-            summary = run_render(s, given.get(), hooks);
-        }
-    } catch (const Interrupted&) {
-        stop.raise();
-    }
-    py::object result = json_to_python(summary);
-    if (s.quiet && result.contains("warnings"))
-        warn_all(result["warnings"].cast<std::vector<std::string>>());
-    return result;
+    return run_command(given, s.quiet, &one_render,
+                       [&s](PoseSet* p, const RunHooks& h) { return run_render(s, p, h); });
 }
 #endif
 
