@@ -1,5 +1,6 @@
 #include "cli/options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -10,8 +11,42 @@
 #ifdef KEYBAKE_HAS_CUDA
 #include "cuda/cuda_backend.h"
 #endif
+#ifdef KEYBAKE_HAS_RENDER
+#include "render/plugin_loader.h"
+#include "render/texture_convert.h"
+#endif
 
 namespace kb {
+
+namespace {
+
+#ifdef KEYBAKE_HAS_RENDER
+// io's TextureConverter: the renderer plugin's keybake_texture_to_png, loaded only when a
+// texture is neither PNG nor JPEG.
+bool plugin_texture_converter(const std::string& path, std::string& png, std::string& problem) {
+    try {
+        auto convert =
+            reinterpret_cast<TextureConvertEntry>(render_plugin_symbol(kTextureConvertEntryName));
+        return convert(texture_convert_abi(), path, png, problem);
+    } catch (const std::exception& e) {
+        problem = path +
+                  ": not a PNG or JPEG file, and converting it to PNG needs the renderer "
+                  "plugin: " +
+                  e.what();
+        return false;
+    }
+}
+#endif
+
+// Textures that are not PNG or JPEG are converted to PNG by the renderer plugin, when this
+// keybake has one (io/texture_file.h).
+void install_texture_converter() {
+#ifdef KEYBAKE_HAS_RENDER
+    set_texture_converter(plugin_texture_converter);
+#endif
+}
+
+}  // namespace
 
 Timeline timeline_for(const TimingSettings& s, size_t keyframes) {
     if (!s.times.empty() && !s.times_file.empty())
@@ -178,8 +213,9 @@ BakePlan plan_bake(const BakeFlags& f) {
     if (!f.texture.empty() && f.no_texture)
         throw InputError("--texture and --no-texture: give one of them");
     if (!f.texture.empty()) {  // given by the user: a problem is an input error (exit 2)
+        install_texture_converter();
         std::string problem;
-        if (!read_texture_file(f.texture, problem)) throw InputError("--texture " + problem);
+        if (!read_gltf_texture(f.texture, problem)) throw InputError("--texture " + problem);
     }
     for (auto [given, flag] : {std::pair{f.skip_existing, "--skip-existing"}, {f.clean, "--clean"}})
         if (given && !plan.sink.pattern)
@@ -199,31 +235,44 @@ BakePlan plan_bake(const BakeFlags& f) {
 
 void choose_texture(PoseSet& poses, const std::string& texture_flag, bool no_texture,
                     std::vector<std::string>& warnings) {
+    install_texture_converter();
+    // The texture and, with several materials, each one's: every place a texture is named.
+    std::vector<std::string*> named_at{&poses.texture};
+    for (Material& m : poses.materials) named_at.push_back(&m.texture);
     if (no_texture) {
         poses.uvs.clear();
-        poses.texture.clear();
+        for (std::string* t : named_at) t->clear();
         return;
     }
     const std::string named = poses.names.empty() ? "the poses" : poses.names[0];
-    if (!texture_flag.empty()) {
-        poses.texture = texture_flag;
+    if (!texture_flag.empty()) {  // replaces every material's texture
+        for (std::string* t : named_at) *t = texture_flag;
         if (!poses.has_uvs())
             warnings.push_back("--texture " + texture_flag + ": " + named +
                                " has no texture coordinates; the texture is not used");
         return;
     }
-    if (poses.texture.empty()) return;
+    auto first = std::find_if(named_at.begin(), named_at.end(),
+                              [](const std::string* t) { return !t->empty(); });
+    if (first == named_at.end()) return;
     if (!poses.has_uvs()) {
-        warnings.push_back(named + " names the texture " + poses.texture +
+        warnings.push_back(named + " names the texture " + **first +
                            " but has no texture coordinates; the texture is not used");
-        poses.texture.clear();
+        for (std::string* t : named_at) t->clear();
         return;
     }
-    std::string problem;
-    if (!read_texture_file(poses.texture, problem)) {
+    // Each distinct file checked once; one that cannot be used is dropped wherever named.
+    std::vector<std::string> checked;
+    for (std::string* t : named_at) {
+        if (t->empty() || std::find(checked.begin(), checked.end(), *t) != checked.end()) continue;
+        const std::string path = *t;
+        checked.push_back(path);
+        std::string problem;
+        if (read_gltf_texture(path, problem)) continue;
         warnings.push_back(problem + " (named by " + named +
                            "): baked without it; --texture FILE gives one");
-        poses.texture.clear();
+        for (std::string* u : named_at)
+            if (*u == path) u->clear();
     }
 }
 

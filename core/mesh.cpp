@@ -38,4 +38,30 @@ std::string face_difference(const Mesh& a, const Mesh& b) {
     return {};
 }
 
+void compact_materials(Mesh& mesh) {
+    if (mesh.materials.empty()) return;
+    std::vector<uint32_t> renumber(mesh.materials.size(), UINT32_MAX);
+    for (uint32_t m : mesh.face_materials) renumber[m] = 0;
+    std::vector<Material> used;
+    for (size_t m = 0; m < mesh.materials.size(); ++m)
+        if (renumber[m] == 0) {
+            renumber[m] = uint32_t(used.size());
+            used.push_back(std::move(mesh.materials[m]));
+        }
+    for (uint32_t& m : mesh.face_materials) m = renumber[m];
+    if (used.size() >= 2) {
+        const Material& first = used[mesh.face_materials.front()];
+        mesh.texture = first.texture;
+        mesh.base_color = first.base_color;
+        mesh.materials = std::move(used);
+        return;
+    }
+    if (used.size() == 1) {
+        mesh.texture = used[0].texture;
+        mesh.base_color = used[0].base_color;
+    }
+    mesh.materials.clear();
+    mesh.face_materials.clear();
+}
+
 }  // namespace kb

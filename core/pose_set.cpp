@@ -34,6 +34,34 @@ void check_same_uvs(const std::vector<float>& got, const std::vector<float>& wan
         }
 }
 
+// Materials are static like the faces: the same list (names, colours, textures) and the
+// same material for every face, else InputError naming the pose.
+void check_same_materials(const Mesh& mesh, const PoseSet& set, const std::string& name,
+                          const std::string& first) {
+    const std::string tail = " (all poses must share them, as they share faces)";
+    auto count = [](size_t n) {
+        return n < 2 ? std::string("one material") : std::to_string(n) + " materials";
+    };
+    if (mesh.materials.size() != set.materials.size())
+        throw InputError(name + ": " + count(mesh.materials.size()) + ", " + first + " has " +
+                         count(set.materials.size()) + tail);
+    for (size_t i = 0; i < mesh.materials.size(); ++i) {
+        const Material &a = mesh.materials[i], &b = set.materials[i];
+        if (a == b) continue;
+        std::string what = a.name != b.name ? "is \"" + a.name + "\", not \"" + b.name + "\""
+                           : a.texture != b.texture
+                               ? "has the texture \"" + a.texture + "\", not \"" + b.texture + "\""
+                               : "has another colour";
+        throw InputError(name + ": material " + std::to_string(i) + " " + what + " as in " + first +
+                         tail);
+    }
+    for (size_t f = 0; f < mesh.face_materials.size(); ++f)
+        if (mesh.face_materials[f] != set.face_materials[f])
+            throw InputError(name + ": face " + std::to_string(f) + " has material \"" +
+                             mesh.materials[mesh.face_materials[f]].name + "\", \"" +
+                             set.materials[set.face_materials[f]].name + "\" in " + first + tail);
+}
+
 }  // namespace
 
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
@@ -45,6 +73,8 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
         set.corner_uvs = std::move(mesh.corner_uvs);
         set.texture = std::move(mesh.texture);
         set.base_color = std::move(mesh.base_color);
+        set.materials = std::move(mesh.materials);
+        set.face_materials = std::move(mesh.face_materials);
         set.face_offsets = std::move(mesh.face_offsets);
         set.face_indices = std::move(mesh.face_indices);
         return {};
@@ -66,6 +96,7 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
 
     check_same_uvs(mesh.uvs, set.uvs, "", "vertex", name, first);
     check_same_uvs(mesh.corner_uvs, set.corner_uvs, "per-corner ", "face corner", name, first);
+    check_same_materials(mesh, set, name, first);
 
     // colors.size() == index exactly while every pose so far had colours.
     std::string warning;

@@ -30,6 +30,10 @@ struct PoseSet {
     // load_poses), or --texture; "" for none.
     std::string texture;
     std::vector<float> base_color;  // pose 0's material colour, RGBA; empty for none
+    // Several materials, static like the faces (every pose must have the same): as in Mesh,
+    // two or more and one index per face, or both empty (one material: texture, base_color).
+    std::vector<Material> materials;
+    std::vector<uint32_t> face_materials;
 
     size_t keyframe_count() const { return positions.size(); }
     size_t vertex_count() const { return positions.length() / 3; }
@@ -37,6 +41,7 @@ struct PoseSet {
     bool has_colors() const { return !colors.empty(); }
     bool blends_colors() const { return colors.size() > 1; }
     bool has_uvs() const { return !uvs.empty(); }
+    bool has_materials() const { return !materials.empty(); }
     // The colours keyframe k is drawn with: its own when colours blend, else pose 0's, or
     // null when the poses have none.
     const float* key_colors(size_t k) const {

@@ -74,22 +74,34 @@ private:
     void mesh(const std::string& name) {
         j_.key("meshes").begin_array().begin_object();
         j_.field("name", name);
-        j_.key("primitives").begin_array().begin_object();
+        j_.key("primitives").begin_array();
+        if (layout_.material_indices.empty()) {
+            primitive(layout_.indices, 0);
+        } else {  // one primitive per material, sharing the vertex accessors and targets
+            for (size_t m = 0; m < layout_.material_indices.size(); ++m)
+                if (layout_.material_indices[m] >= 0)
+                    primitive(layout_.material_indices[m], int(m));
+        }
+        j_.end_array();  // primitives
+        if (!layout_.targets.empty()) target_weights_and_names();
+        j_.end_object().end_array();  // meshes
+    }
+
+    void primitive(int indices, int material) {
+        j_.begin_object();
         j_.key("attributes").begin_object();
         j_.field("POSITION", layout_.position).field("NORMAL", layout_.normal);
         if (layout_.color >= 0) j_.field("COLOR_0", layout_.color);
         if (layout_.uv >= 0) j_.field("TEXCOORD_0", layout_.uv);
         j_.end_object();
-        j_.field("indices", layout_.indices).field("material", 0);
+        j_.field("indices", indices).field("material", material);
         if (!layout_.targets.empty()) {
             j_.key("targets").begin_array();
             for (auto [p, n] : layout_.targets)
                 j_.begin_object().field("POSITION", p).field("NORMAL", n).end_object();
             j_.end_array();
         }
-        j_.end_object().end_array();  // primitives
-        if (!layout_.targets.empty()) target_weights_and_names();
-        j_.end_object().end_array();  // meshes
+        j_.end_object();
     }
 
     void target_weights_and_names() {
@@ -105,46 +117,68 @@ private:
         j_.end_array().end_object();
     }
 
-    bool textured() const {
-        return layout_.uv >= 0 && (layout_.image >= 0 || !layout_.image_uri.empty());
+    // The texture (index into images and textures) of material m, or -1.
+    int texture_of(size_t m) const {
+        if (layout_.uv < 0 || m >= layout_.material_images.size()) return -1;
+        return layout_.material_images[m];
     }
 
     void material() {
-        // Clay when there are neither vertex colours nor a texture; white so COLOR_0 and the
-        // texture show as they are otherwise (glTF multiplies them).
-        double base = layout_.color >= 0 || textured() ? 1.0 : 0.8;
-        // A source material's colour and opacity (OBJ: MTL Kd, d) when the poses have one.
-        const std::vector<float>& source = poses_.base_color;
-        const double rgba[4] = {
-            source.empty() ? base : double(source[0]), source.empty() ? base : double(source[1]),
-            source.empty() ? base : double(source[2]), source.empty() ? 1.0 : double(source[3])};
-        j_.key("materials").begin_array().begin_object();
-        j_.field("name", "keybake");
-        j_.key("pbrMetallicRoughness").begin_object();
-        j_.key("baseColorFactor").begin_array();
-        for (double c : rgba) j_.number(c);
+        j_.key("materials").begin_array();
+        if (!poses_.has_materials()) {
+            material_object("keybake", poses_.base_color, texture_of(0));
+        } else {
+            for (size_t m = 0; m < poses_.materials.size(); ++m) {
+                const Material& source = poses_.materials[m];
+                std::string name = valid_utf8(source.name);
+                if (name.empty()) name = "material_" + std::to_string(m);
+                material_object(name, source.base_color, texture_of(m));
+            }
+        }
         j_.end_array();
-        if (textured()) j_.key("baseColorTexture").begin_object().field("index", 0).end_object();
-        j_.key("metallicFactor").number(0).key("roughnessFactor").number(0.8);
-        j_.end_object();
-        j_.field("doubleSided", true);
-        if (rgba[3] < 1.0) j_.field("alphaMode", "BLEND");
-        j_.end_object().end_array();
-        if (!textured()) return;
+        if (layout_.images.empty()) return;
         // Linear filtering with mipmaps, repeat: what exporters write for a character's map.
-        j_.key("textures").begin_array().begin_object();
-        j_.field("sampler", 0).field("source", 0);
-        j_.end_object().end_array();
+        j_.key("textures").begin_array();
+        for (size_t i = 0; i < layout_.images.size(); ++i)
+            j_.begin_object().field("sampler", 0).field("source", int(i)).end_object();
+        j_.end_array();
         j_.key("samplers").begin_array().begin_object();
         j_.field("magFilter", 9729).field("minFilter", 9987);  // LINEAR, LINEAR_MIPMAP_LINEAR
         j_.field("wrapS", 10497).field("wrapT", 10497);        // REPEAT
         j_.end_object().end_array();
-        j_.key("images").begin_array().begin_object();
-        if (layout_.image >= 0)
-            j_.field("bufferView", layout_.image).field("mimeType", layout_.image_mime);
-        else
-            j_.field("uri", layout_.image_uri);
-        j_.end_object().end_array();
+        j_.key("images").begin_array();
+        for (const gltf::LayoutImage& image : layout_.images) {
+            j_.begin_object();
+            if (image.view >= 0)
+                j_.field("bufferView", image.view).field("mimeType", image.mime);
+            else
+                j_.field("uri", image.uri);
+            j_.end_object();
+        }
+        j_.end_array();
+    }
+
+    // One material: `source` (RGBA, the file's colour and opacity, e.g. MTL Kd and d) or,
+    // without one, clay when there are neither vertex colours nor a texture and white
+    // otherwise, so COLOR_0 and the texture show as they are (glTF multiplies them).
+    void material_object(const std::string& name, const std::vector<float>& source, int texture) {
+        double base = layout_.color >= 0 || texture >= 0 ? 1.0 : 0.8;
+        const double rgba[4] = {
+            source.empty() ? base : double(source[0]), source.empty() ? base : double(source[1]),
+            source.empty() ? base : double(source[2]), source.empty() ? 1.0 : double(source[3])};
+        j_.begin_object();
+        j_.field("name", name);
+        j_.key("pbrMetallicRoughness").begin_object();
+        j_.key("baseColorFactor").begin_array();
+        for (double c : rgba) j_.number(c);
+        j_.end_array();
+        if (texture >= 0)
+            j_.key("baseColorTexture").begin_object().field("index", texture).end_object();
+        j_.key("metallicFactor").number(0).key("roughnessFactor").number(0.8);
+        j_.end_object();
+        j_.field("doubleSided", true);
+        if (rgba[3] < 1.0) j_.field("alphaMode", "BLEND");
+        j_.end_object();
     }
 
     void animation() {

@@ -183,10 +183,13 @@ public:
             plan_compressed_mesh();
         else
             plan_mesh();
-        if (const std::string* image = in_.embedded_image)
-            out_.image = buffers().add_view(image->size(), 0, 0, [image](ViewOut& out) {
+        for (const std::string* image : in_.embedded_images) {
+            LayoutImage i;
+            i.view = buffers().add_view(image->size(), 0, 0, [image](ViewOut& out) {
                 out.write(image->data(), image->size());
             });
+            out_.images.push_back(std::move(i));
+        }
         plan_animation();
         return std::move(out_);
     }
@@ -211,7 +214,11 @@ private:
             int n = add_vec3({normals[k].data(), normals[0].data(), options_.z_up}, false);
             out_.targets.push_back({p, n});
         }
-        out_.indices = add_triangle_indices();
+        if (in_.material_triangles)
+            for (const std::vector<uint32_t>& t : *in_.material_triangles)
+                out_.material_indices.push_back(t.empty() ? -1 : add_triangle_indices(t));
+        else
+            out_.indices = add_triangle_indices(in_.triangles);
     }
 
     // --compress: the mesh quantized (KHR_mesh_quantization) and meshopt-encoded
@@ -237,8 +244,14 @@ private:
                                    kArrayBuffer);
             out_.targets.push_back({p, n});
         }
-        out_.indices =
-            add_compressed(MeshCompressor::triangles(in_.triangles), kElementArrayBuffer);
+        auto indices = [this](const std::vector<uint32_t>& t) {
+            return add_compressed(MeshCompressor::triangles(t), kElementArrayBuffer);
+        };
+        if (in_.material_triangles)
+            for (const std::vector<uint32_t>& t : *in_.material_triangles)
+                out_.material_indices.push_back(t.empty() ? -1 : indices(t));
+        else
+            out_.indices = indices(in_.triangles);
     }
 
     void plan_animation() {
@@ -258,8 +271,7 @@ private:
         }
     }
 
-    int add_triangle_indices() {
-        const std::vector<uint32_t>& triangles = in_.triangles;
+    int add_triangle_indices(const std::vector<uint32_t>& triangles) {
         uint32_t max_index = *std::max_element(triangles.begin(), triangles.end());
         Accessor a;
         a.component = index_type_for(max_index, true);

@@ -27,9 +27,19 @@ struct LayoutInput {
     const std::optional<WeightPolynomials>& curves;  // set: exact CUBICSPLINE keys
     const std::vector<double>& times;                // baked frame times
     std::vector<float> weights;                      // w_1 ... w_p-1 per frame (sampled)
-    // The base colour texture to store in buffer 0 (a .glb), or null (none, or a .gltf,
-    // which references it beside the file).
-    const std::string* embedded_image = nullptr;
+    // The base colour textures to store in buffer 0 (a .glb), one view each in this order;
+    // none for a .gltf, which references them beside the file.
+    std::vector<const std::string*> embedded_images = {};
+    // Several materials (poses.materials): each one's triangles (of its faces, as `triangles`
+    // has them), one indices accessor each; null with one material.
+    const std::vector<std::vector<uint32_t>>* material_triangles = nullptr;
+};
+
+// A base colour texture of the document: the buffer view of an embedded one (with its MIME
+// type) or the URI of the file beside a .gltf.
+struct LayoutImage {
+    int view = -1;
+    std::string mime, uri;
 };
 
 // The planned document: its buffers and which accessor is what.
@@ -37,11 +47,14 @@ struct Layout {
     Buffers buffers;
     std::optional<PositionGrid> grid;  // --compress: the node's transform
     int position = -1, normal = -1, color = -1, indices = -1;
-    int uv = -1;     // TEXCOORD_0: pose 0's texture coordinates, v flipped (glTF's origin)
-    int image = -1;  // the buffer view of the embedded texture, or -1
-    // The base colour texture, set by the writer: its MIME type (embedded) or the URI of the
-    // file beside a .gltf; both empty for none.
-    std::string image_mime, image_uri;
+    int uv = -1;  // TEXCOORD_0: pose 0's texture coordinates, v flipped (glTF's origin)
+    // Several materials: each one's indices accessor (-1: no triangle), one primitive each.
+    std::vector<int> material_indices;
+    // The base colour textures (views planned here for embedded_images; MIME types and
+    // URIs set by the writer) and each material's index among them (-1: none), one entry
+    // for a single material; the document gives image i texture i.
+    std::vector<LayoutImage> images;
+    std::vector<int> material_images;
     std::vector<std::pair<int, int>> targets;  // POSITION, NORMAL per morph target
     int input = -1, output = -1;               // the sampler's; -1: no animation
     const char* interpolation = "LINEAR";

@@ -31,10 +31,12 @@ std::string gltf_buffer_path(const std::string& gltf_path) {
     return std::filesystem::path(gltf_path).replace_extension(".bin").string();
 }
 
-std::string gltf_texture_path(const std::string& gltf_path, const std::string& mime) {
+std::string gltf_texture_path(const std::string& gltf_path, const std::string& mime,
+                              std::optional<size_t> index) {
     std::filesystem::path p(gltf_path);
-    return (p.parent_path() /
-            (p.stem().string() + "_basecolor" + (mime == "image/jpeg" ? ".jpg" : ".png")))
+    return (p.parent_path() / (p.stem().string() + "_basecolor" +
+                               (index ? "_" + std::to_string(*index) : std::string()) +
+                               (mime == "image/jpeg" ? ".jpg" : ".png")))
         .string();
 }
 
@@ -73,25 +75,29 @@ public:
     }
 
     void finish() override {
-        // The base colour texture, when the poses have UVs and name one (checked by the
-        // command already; a file that changed since is a note, and the bake goes on).
-        std::optional<TextureFile> texture;
-        if (poses_->has_uvs() && !poses_->texture.empty()) {
-            std::string problem;
-            texture = read_texture_file(poses_->texture, problem);
-            if (!texture) note(problem + ": written without the texture");
-        }
+        // The base colour textures, when the poses have UVs and name them: one image per
+        // distinct file (checked by the command already; a file that changed since is a note,
+        // and the bake goes on without it).
+        std::vector<TextureFile> textures;
+        std::vector<int> material_images = read_textures(textures);
+        std::vector<const std::string*> embedded;
+        if (options_.binary)
+            for (const TextureFile& t : textures) embedded.push_back(&t.bytes);
         gltf::Layout layout = gltf::plan_layout(
             {path_, *poses_, triangles_, normals_, curves_, times_, std::move(weights_),
-             texture && options_.binary ? &texture->bytes : nullptr},
+             std::move(embedded), poses_->has_materials() ? &material_triangles_ : nullptr},
             options_);
-        std::string image_path;
-        if (texture) {
-            layout.image_mime = texture->mime;
+        layout.material_images = std::move(material_images);
+        std::vector<std::string> image_paths;
+        if (!options_.binary) layout.images.resize(textures.size());
+        for (size_t i = 0; i < textures.size(); ++i) {
+            layout.images[i].mime = textures[i].mime;
             if (!options_.binary) {
-                image_path = gltf_texture_path(path_, texture->mime);
-                layout.image_uri =
-                    uri_escape(std::filesystem::path(image_path).filename().string());
+                image_paths.push_back(textures.size() == 1
+                                          ? gltf_texture_path(path_, textures[i].mime)
+                                          : gltf_texture_path(path_, textures[i].mime, i));
+                layout.images[i].uri =
+                    uri_escape(std::filesystem::path(image_paths.back()).filename().string());
             }
         }
         std::string json = gltf_document(layout, *poses_, path_, options_);
@@ -99,8 +105,7 @@ public:
             gltf::write_glb(path_, std::move(json), layout.buffers);
             outputs_ = {path_};
         } else {
-            write_gltf_and_bin(json, layout.buffers, image_path,
-                               texture ? &texture->bytes : nullptr);
+            write_gltf_and_bin(json, layout.buffers, image_paths, textures);
         }
     }
 
@@ -113,6 +118,42 @@ private:
     std::string source() const { return poses_->names.empty() ? path_ : poses_->names[0]; }
     void note(std::string s) {
         if (notes_) notes_->push_back(std::move(s));
+    }
+
+    // The distinct texture files of the materials (one material: the poses' texture), read
+    // into `textures` (a problem is a note, and that texture left out), and each material's
+    // index among them (-1: none).
+    std::vector<int> read_textures(std::vector<TextureFile>& textures) {
+        const PoseSet& poses = *poses_;
+        std::vector<std::string> wanted;  // per material
+        if (poses.has_materials())
+            for (const Material& m : poses.materials) wanted.push_back(m.texture);
+        else
+            wanted.push_back(poses.texture);
+        std::vector<int> images(wanted.size(), -1);
+        if (!poses.has_uvs()) return images;
+        std::vector<std::string> paths;  // of `textures`, and those that failed (index -2)
+        std::vector<int> index;
+        for (size_t m = 0; m < wanted.size(); ++m) {
+            if (wanted[m].empty()) continue;
+            auto it = std::find(paths.begin(), paths.end(), wanted[m]);
+            if (it != paths.end()) {
+                images[m] = index[size_t(it - paths.begin())];
+                continue;
+            }
+            std::string problem;
+            std::optional<TextureFile> t = read_gltf_texture(wanted[m], problem);
+            paths.push_back(wanted[m]);
+            if (!t) {
+                note(problem + ": written without the texture");
+                index.push_back(-1);
+                continue;
+            }
+            index.push_back(int(textures.size()));
+            images[m] = index.back();
+            textures.push_back(std::move(*t));
+        }
+        return images;
     }
 
     // Faces and finite coordinates, or InputError.
@@ -132,8 +173,31 @@ private:
     void prepare_mesh() {
         const PoseSet& poses = *poses_;
         const size_t m = poses.vertex_count();
-        triangles_ =
-            triangulate(poses.positions[0].data(), m, poses.face_offsets, poses.face_indices);
+        if (poses.has_materials()) {
+            // Each material's faces triangulated alone (a face's triangles depend only on
+            // it); all of them, in material order, for the normals.
+            material_triangles_.assign(poses.materials.size(), {});
+            std::vector<uint32_t> offsets{0}, indices;
+            triangles_.clear();
+            for (size_t mat = 0; mat < poses.materials.size(); ++mat) {
+                offsets.assign(1, 0);
+                indices.clear();
+                for (size_t f = 0; f < poses.face_count(); ++f) {
+                    if (poses.face_materials[f] != mat) continue;
+                    indices.insert(indices.end(),
+                                   poses.face_indices.begin() + poses.face_offsets[f],
+                                   poses.face_indices.begin() + poses.face_offsets[f + 1]);
+                    offsets.push_back(uint32_t(indices.size()));
+                }
+                material_triangles_[mat] =
+                    triangulate(poses.positions[0].data(), m, offsets, indices);
+                triangles_.insert(triangles_.end(), material_triangles_[mat].begin(),
+                                  material_triangles_[mat].end());
+            }
+        } else {
+            triangles_ =
+                triangulate(poses.positions[0].data(), m, poses.face_offsets, poses.face_indices);
+        }
         if (triangles_.empty())
             throw InputError(source() +
                              ": glTF output needs faces; no face has 3 distinct vertices");
@@ -183,25 +247,27 @@ private:
             }
     }
 
-    // A .gltf: the JSON, buffer 0 in the .bin beside it and the texture (when there is one)
-    // beside it too, each complete or not at all.
+    // A .gltf: the JSON, buffer 0 in the .bin beside it and the textures (when there are
+    // any) beside it too, each complete or not at all.
     void write_gltf_and_bin(const std::string& json, const gltf::Buffers& buffers,
-                            const std::string& image_path, const std::string* image) {
+                            const std::vector<std::string>& image_paths,
+                            const std::vector<TextureFile>& images) {
         const std::string bin_path = gltf_buffer_path(path_);
         AtomicFile bin(bin_path);
         buffers.write(bin);
-        std::optional<AtomicFile> texture;
-        if (image) {
-            texture.emplace(image_path);
-            texture->write(*image);
+        std::vector<std::unique_ptr<AtomicFile>> textures;
+        for (size_t i = 0; i < images.size(); ++i) {
+            textures.push_back(std::make_unique<AtomicFile>(image_paths[i]));
+            textures.back()->write(images[i].bytes);
         }
         AtomicFile file(path_);
         file.write(json);
         bin.commit();
-        if (texture) texture->commit();
+        for (auto& t : textures) t->commit();
         file.commit();
-        outputs_ = {path_, bin_path};
-        if (texture) outputs_.insert(outputs_.begin() + 1, image_path);
+        outputs_ = {path_};
+        outputs_.insert(outputs_.end(), image_paths.begin(), image_paths.end());
+        outputs_.push_back(bin_path);
     }
 
     std::string path_;
@@ -211,10 +277,11 @@ private:
     const PoseSet* poses_ = nullptr;
     std::vector<double> key_times_;
     std::vector<uint32_t> triangles_;
-    std::vector<std::vector<float>> normals_;  // per keyframe, in the poses' axes
-    std::optional<WeightPolynomials> curves_;  // set: exact CUBICSPLINE keys
-    std::vector<double> times_;                // baked frame times
-    std::vector<float> weights_;               // w_1 ... w_p-1 per frame (sampled)
+    std::vector<std::vector<uint32_t>> material_triangles_;  // several materials: each one's
+    std::vector<std::vector<float>> normals_;                // per keyframe, in the poses' axes
+    std::optional<WeightPolynomials> curves_;                // set: exact CUBICSPLINE keys
+    std::vector<double> times_;                              // baked frame times
+    std::vector<float> weights_;                             // w_1 ... w_p-1 per frame (sampled)
     std::vector<std::string> outputs_;
 };
 

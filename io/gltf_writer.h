@@ -4,6 +4,7 @@
 // `weights` animation. Needs no blended positions: base + sum_k w_k (K_k - K_0) =
 // sum_k w_k K_k because the weights sum to 1.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,8 @@ std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfO
 std::string gltf_buffer_path(const std::string& gltf_path);
 
 // The base colour texture written beside a .gltf: "out/anim.gltf" -> "out/anim_basecolor.png"
-// (".jpg" for image/jpeg).
-std::string gltf_texture_path(const std::string& gltf_path, const std::string& mime);
+// (".jpg" for image/jpeg); with several textures, texture `index`: "out/anim_basecolor_1.png".
+std::string gltf_texture_path(const std::string& gltf_path, const std::string& mime,
+                              std::optional<size_t> index = std::nullopt);
 
 }  // namespace kb

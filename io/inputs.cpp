@@ -289,11 +289,20 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
             // A pose of no vertices would bake into empty (and, for glTF, invalid) files.
             if (start + i == 0 && meshes[i].vertex_count() == 0)
                 throw InputError(paths[0] + ": no vertices (nothing to bake)");
-            // The texture pose 0 names is relative to its file (as MeshLab and Blender write it).
-            if (start + i == 0 && !meshes[i].texture.empty()) {
-                std::filesystem::path t(meshes[i].texture);
-                if (t.is_relative()) t = std::filesystem::path(paths[0]).parent_path() / t;
-                meshes[i].texture = t.lexically_normal().string();
+            // A PLY's TextureFile is relative to its file (as MeshLab and Blender write it);
+            // the OBJ reader resolves map_Kd against its MTL already. Pose 0's texture, and
+            // every pose's materials (compared across poses as resolved).
+            if (lower_extension(paths[start + i]) == ".ply") {
+                const std::filesystem::path dir =
+                    std::filesystem::path(paths[start + i]).parent_path();
+                auto resolve = [&dir](std::string& texture) {
+                    if (texture.empty()) return;
+                    std::filesystem::path t(texture);
+                    if (t.is_relative()) t = dir / t;
+                    texture = t.lexically_normal().string();
+                };
+                if (start + i == 0) resolve(meshes[i].texture);
+                for (Material& m : meshes[i].materials) resolve(m.texture);
             }
             std::string w = add_pose(set, std::move(meshes[i]), paths[start + i]);
             meshes[i] = Mesh();

@@ -6,6 +6,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -179,21 +180,25 @@ bool number_of(std::string_view text, double& v) {
     return end && *end == 0 && !s.empty() && std::isfinite(v);
 }
 
-// The material `name` of an MTL file: Kd, d / Tr and map_Kd (relative to the MTL), into m.
-// A missing MTL or material is a warning (printed) and no material; a map_Kd with options
-// (-s, -o, -bm, ...) is an InputError: keybake does not transform UVs.
-void read_mtl(const std::string& path, const std::string& name, Mesh& m) {
+// The materials `names` of an MTL file: Kd, d / Tr and map_Kd (relative to the MTL), one
+// Material each, in the order of `names`. A missing MTL or material is a warning (printed) and
+// that material without colour or texture; a map_Kd with options (-s, -o, -bm, ...) is an
+// InputError: keybake does not transform UVs.
+std::vector<Material> read_mtl(const std::string& path, const std::vector<std::string>& names) {
+    std::vector<Material> out;
+    for (const std::string& n : names) out.push_back({n, {}, {}});
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         std::fprintf(stderr, "Warning: %s: the material library cannot be read: no material\n",
                      path.c_str());
-        return;
+        return out;
     }
     FileBytes b = load_file(path);
     Lines lines{b.data(), b.data() + b.size};
     std::string_view line;
-    bool in = false, found = false;
-    float kd[3] = {1, 1, 1}, alpha = 1;
+    Material* in = nullptr;
+    std::vector<bool> found(names.size(), false);
+    std::vector<std::array<float, 4>> kd(names.size(), {1, 1, 1, 1});
     while (lines.next(line)) {
         std::vector<std::string_view> w = words(line);
         if (w.empty() || w[0].front() == '#') continue;
@@ -201,22 +206,31 @@ void read_mtl(const std::string& path, const std::string& name, Mesh& m) {
             throw InputError(path + ": line " + std::to_string(lines.number) + ": " + what);
         };
         if (w[0] == "newmtl") {
-            in = w.size() > 1 && line.substr(line.find(w[1])) == name;
-            found = found || in;
+            in = nullptr;
+            if (w.size() > 1) {
+                const std::string_view n = line.substr(line.find(w[1]));
+                for (size_t i = 0; i < names.size(); ++i)
+                    if (names[i] == n && !found[i]) {
+                        in = &out[i];
+                        found[i] = true;
+                        break;
+                    }
+            }
             continue;
         }
         if (!in) continue;
+        std::array<float, 4>& c = kd[size_t(in - out.data())];
         if (w[0] == "Kd" && w.size() >= 4) {
             for (int k = 0; k < 3; ++k) {
                 double v;
                 if (!number_of(w[size_t(k) + 1], v)) fail("Kd needs three numbers");
-                kd[k] = float(std::clamp(v, 0.0, 1.0));
+                c[size_t(k)] = float(std::clamp(v, 0.0, 1.0));
             }
         } else if ((w[0] == "d" || w[0] == "Tr") && w.size() >= 2) {
             double v;
             if (!number_of(w.back(), v)) fail(std::string(w[0]) + " needs a number");
             v = std::clamp(v, 0.0, 1.0);
-            alpha = float(w[0] == "d" ? v : 1.0 - v);
+            c[3] = float(w[0] == "d" ? v : 1.0 - v);
         } else if (w[0] == "map_Kd" && w.size() >= 2) {
             if (w[1].front() == '-')
                 fail("map_Kd option " + std::string(w[1]) +
@@ -224,25 +238,32 @@ void read_mtl(const std::string& path, const std::string& name, Mesh& m) {
                      "bake them into the UVs in the exporter)");
             std::filesystem::path t(std::string(line.substr(line.find(w[1]))));
             if (t.is_relative()) t = std::filesystem::path(path).parent_path() / t;
-            m.texture = t.lexically_normal().string();
+            in->texture = t.lexically_normal().string();
         }
     }
-    if (!found) {
-        std::fprintf(stderr, "Warning: %s: no material \"%s\": no material\n", path.c_str(),
-                     name.c_str());
-        return;
+    for (size_t i = 0; i < names.size(); ++i) {
+        if (!found[i]) {
+            std::fprintf(stderr, "Warning: %s: no material \"%s\": no material\n", path.c_str(),
+                         names[i].c_str());
+            continue;
+        }
+        out[i].base_color.assign(kd[i].begin(), kd[i].end());
     }
-    m.base_color = {kd[0], kd[1], kd[2], alpha};
+    return out;
 }
 
 // What OpenMesh's OBJ reader drops: "vt" texture coordinates, the "f v/vt/vn" corners that
 // use them (into m.corner_uvs, in face order: OpenMesh keeps the file's faces and corners,
-// which read_mesh checks by counting), and the first material used (mtllib + usemtl).
+// which read_mesh checks by counting), and the materials (mtllib + usemtl): each face gets
+// the material of the usemtl before it (faces before the first: an unnamed one).
 void read_obj_appearance(const FileBytes& b, const std::string& path, Mesh& m) {
     Lines lines{b.data(), b.data() + b.size};
     std::string_view line;
     std::vector<float> vt;
-    std::string mtllib, material;
+    std::string mtllib;
+    std::vector<std::string> names;  // of the materials, in the order first used
+    uint32_t current = UINT32_MAX;   // the usemtl in effect (UINT32_MAX: none yet)
+    std::vector<uint32_t> face_materials;
     size_t face = 0, with_uvs = 0;
     std::vector<float> corner_uvs;
     while (lines.next(line)) {
@@ -258,9 +279,13 @@ void read_obj_appearance(const FileBytes& b, const std::string& path, Mesh& m) {
             vt.insert(vt.end(), {float(u), float(v)});
         } else if (w[0] == "mtllib" && w.size() > 1 && mtllib.empty()) {
             mtllib = std::string(line.substr(line.find(w[1])));
-        } else if (w[0] == "usemtl" && w.size() > 1 && material.empty()) {
-            material = std::string(line.substr(line.find(w[1])));
+        } else if (w[0] == "usemtl" && w.size() > 1) {
+            const std::string n(line.substr(line.find(w[1])));
+            auto it = std::find(names.begin(), names.end(), n);
+            current = uint32_t(it - names.begin());
+            if (it == names.end()) names.push_back(n);
         } else if (w[0] == "f") {
+            face_materials.push_back(current);
             if (face >= m.face_count()) fail("more faces than OpenMesh read");
             const size_t n = m.face_offsets[face + 1] - m.face_offsets[face];
             if (w.size() - 1 != n)
@@ -298,11 +323,18 @@ void read_obj_appearance(const FileBytes& b, const std::string& path, Mesh& m) {
         throw InputError(path + ": " + std::to_string(with_uvs) + " of " + std::to_string(face) +
                          " faces have texture coordinates: all or none must");
     if (with_uvs) m.corner_uvs = std::move(corner_uvs);
-    if (!mtllib.empty() && !material.empty()) {
-        std::filesystem::path lib(mtllib);
-        if (lib.is_relative()) lib = std::filesystem::path(path).parent_path() / lib;
-        read_mtl(lib.lexically_normal().string(), material, m);
-    }
+    if (mtllib.empty() || names.empty()) return;
+    std::filesystem::path lib(mtllib);
+    if (lib.is_relative()) lib = std::filesystem::path(path).parent_path() / lib;
+    std::vector<Material> materials = read_mtl(lib.lexically_normal().string(), names);
+    // Faces before the first usemtl: a material of no colour or texture, after the named ones.
+    bool unnamed = false;
+    for (uint32_t& f : face_materials)
+        if (f == UINT32_MAX) f = uint32_t(materials.size()), unnamed = true;
+    if (unnamed) materials.push_back({"default", {}, {}});
+    m.materials = std::move(materials);
+    m.face_materials = std::move(face_materials);
+    compact_materials(m);
 }
 
 // OBJ, STL and OM through OpenMesh, with the checks our own readers make.

@@ -67,19 +67,57 @@ std::string texture_reference(const std::string& texture, const std::string& dir
     return (rel.empty() ? abs : rel).generic_string();
 }
 
+// With several materials: each one's texture as a file in `dir` names it ("" for none, and
+// for every one without texture coordinates); empty with one material.
+std::vector<std::string> material_textures(const PoseSet& poses, const std::string& dir) {
+    std::vector<std::string> out;
+    for (const Material& m : poses.materials)
+        out.push_back(poses.has_uvs() && !m.texture.empty() ? texture_reference(m.texture, dir)
+                                                            : std::string());
+    return out;
+}
+
+// The MTL of OBJ frames with several materials: each one's Kd, d (below 1) and map_Kd.
+std::string materials_mtl(const PoseSet& poses, const std::vector<std::string>& textures) {
+    std::string out = "# keybake: the materials of the OBJ frames\n";
+    for (size_t i = 0; i < poses.materials.size(); ++i) {
+        const Material& m = poses.materials[i];
+        out += "newmtl " + m.name + "\nKd";
+        for (int c = 0; c < 3; ++c) {
+            out += ' ';
+            append_float(out, m.base_color.empty() ? 1.0f : m.base_color[size_t(c)]);
+        }
+        out += '\n';
+        if (!m.base_color.empty() && m.base_color[3] < 1.0f) {
+            out += "d ";
+            append_float(out, m.base_color[3]);
+            out += '\n';
+        }
+        if (!textures[i].empty()) out += "map_Kd " + textures[i] + "\n";
+    }
+    return out;
+}
+
 // Encodes one mesh in one format. The face block, identical in every frame, is built once.
 // Texture coordinates (static, like the faces) are written when the poses have them: PLY
 // "s t" (with "comment TextureFile" naming `texture`), OFF's ST prefix, OBJ "vt" with
 // "f v/vt" corners (and "mtllib" of `mtl` when it is set).
+//
+// Several materials (poses.materials): OBJ "usemtl NAME" before each run of faces of one
+// material (the MTL `mtl` has them all); PLY, when every material has a texture
+// (`material_textures`, as the files name them) and there are two or more distinct ones, one
+// "comment TextureFile" per distinct texture and "property int texnumber" per face. OFF
+// carries neither.
 class MeshEncoder {
 public:
     MeshEncoder(const PoseSet& poses, MeshFormat format, bool ascii, std::string texture = {},
-                std::string mtl = {})
+                std::string mtl = {}, std::vector<std::string> material_textures = {})
         : poses_(poses),
           format_(format),
           ascii_(ascii || format != MeshFormat::ply),
           texture_(std::move(texture)),
           mtl_(std::move(mtl)) {
+        if (format_ == MeshFormat::ply) choose_texnumbers(material_textures);
         build_face_block();
     }
 
@@ -126,6 +164,25 @@ public:
     }
 
 private:
+    // PLY: the distinct textures of the materials, when every material has one and there are
+    // two or more, and each material's index among them (its faces' texnumber).
+    void choose_texnumbers(const std::vector<std::string>& material_textures) {
+        if (!poses_.has_materials() || !poses_.has_uvs() ||
+            material_textures.size() != poses_.materials.size())
+            return;
+        std::vector<std::string> distinct;
+        std::vector<uint32_t> index;
+        for (const std::string& t : material_textures) {
+            if (t.empty()) return;
+            auto it = std::find(distinct.begin(), distinct.end(), t);
+            index.push_back(uint32_t(it - distinct.begin()));
+            if (it == distinct.end()) distinct.push_back(t);
+        }
+        if (distinct.size() < 2) return;
+        ply_textures_ = std::move(distinct);
+        texnumber_ = std::move(index);
+    }
+
     void append_uv(size_t v) {
         if (!poses_.has_uvs()) return;
         for (int c = 0; c < 2; ++c) {
@@ -148,7 +205,11 @@ private:
         std::string h = "ply\nformat ";
         h += ascii_ ? "ascii" : "binary_little_endian";
         h += " 1.0\ncomment written by keybake " KEYBAKE_VERSION "\n";
-        if (poses_.has_uvs() && !texture_.empty()) h += "comment TextureFile " + texture_ + "\n";
+        if (!ply_textures_.empty()) {
+            for (const std::string& t : ply_textures_) h += "comment TextureFile " + t + "\n";
+        } else if (poses_.has_uvs() && !texture_.empty()) {
+            h += "comment TextureFile " + texture_ + "\n";
+        }
         h += "element vertex ";
         append_uint(h, poses_.vertex_count());
         h += "\nproperty float x\nproperty float y\nproperty float z\n";
@@ -158,8 +219,10 @@ private:
                  "property uchar alpha\n";
         h += "element face ";
         append_uint(h, poses_.face_count());
-        h += big_faces_ ? "\nproperty list uint uint vertex_indices\nend_header\n"
-                        : "\nproperty list uchar uint vertex_indices\nend_header\n";
+        h += big_faces_ ? "\nproperty list uint uint vertex_indices\n"
+                        : "\nproperty list uchar uint vertex_indices\n";
+        if (!texnumber_.empty()) h += "property int texnumber\n";
+        h += "end_header\n";
         return h;
     }
 
@@ -191,8 +254,11 @@ private:
     void build_face_block() {
         const size_t faces = poses_.face_count();
         big_faces_ = max_face_size(poses_) > 255;
+        const bool usemtl = format_ == MeshFormat::obj && poses_.has_materials() && !mtl_.empty();
         for (size_t f = 0; f < faces; ++f) {
             uint32_t a = poses_.face_offsets[f], b = poses_.face_offsets[f + 1];
+            const int32_t texnumber =
+                texnumber_.empty() ? 0 : int32_t(texnumber_[poses_.face_materials[f]]);
             if (!ascii_) {
                 uint32_t n = b - a;
                 if (big_faces_)
@@ -201,8 +267,12 @@ private:
                     faces_.push_back(char(uint8_t(n)));
                 faces_.append(reinterpret_cast<const char*>(&poses_.face_indices[a]),
                               size_t(n) * 4);
+                if (!texnumber_.empty())
+                    faces_.append(reinterpret_cast<const char*>(&texnumber), 4);
                 continue;
             }
+            if (usemtl && (f == 0 || poses_.face_materials[f] != poses_.face_materials[f - 1]))
+                faces_ += "usemtl " + poses_.materials[poses_.face_materials[f]].name + "\n";
             if (format_ == MeshFormat::obj) {
                 faces_ += 'f';
             } else {
@@ -218,6 +288,10 @@ private:
                     append_uint(faces_, v);
                 }
             }
+            if (!texnumber_.empty()) {
+                faces_ += ' ';
+                append_uint(faces_, uint32_t(texnumber));
+            }
             faces_ += '\n';
         }
         if (format_ == MeshFormat::obj && poses_.has_uvs()) {
@@ -228,14 +302,16 @@ private:
                 append_float(obj_uvs_, poses_.uvs[2 * v + 1]);
                 obj_uvs_ += '\n';
             }
-            if (!mtl_.empty()) obj_uvs_ += "usemtl keybake\n";
+            if (!mtl_.empty() && !poses_.has_materials()) obj_uvs_ += "usemtl keybake\n";
         }
     }
 
     const PoseSet& poses_;
     MeshFormat format_;
     bool ascii_;
-    std::string texture_, mtl_;  // as the written files name them
+    std::string texture_, mtl_;              // as the written files name them
+    std::vector<std::string> ply_textures_;  // PLY with several: the TextureFile comments
+    std::vector<uint32_t> texnumber_;        // and each material's index among them
     bool big_faces_ = false;
     std::string faces_;
     std::string obj_uvs_;  // OBJ: the vt lines (and usemtl), static like the faces
@@ -317,11 +393,17 @@ public:
         const std::string first = pattern_ ? pattern_->format(context.range.first) : path_;
         const std::string dir = std::filesystem::path(first).parent_path().string();
         std::string texture, mtl;
-        if (poses.has_uvs() && !poses.texture.empty()) {
+        if (poses.has_uvs() && !poses.texture.empty())
             texture = texture_reference(poses.texture, dir);
-            if (format_ == MeshFormat::obj) mtl = write_mtl(dir, texture);
-        }
-        encoder_ = std::make_unique<MeshEncoder>(poses, format_, ascii_, texture, mtl);
+        std::vector<std::string> textures = material_textures(poses, dir);
+        if (format_ == MeshFormat::obj && poses.has_materials())
+            mtl = write_mtl(dir, materials_mtl(poses, textures));
+        else if (format_ == MeshFormat::obj && !texture.empty())
+            mtl = write_mtl(dir,
+                            "# keybake: the material of the OBJ frames\nnewmtl keybake\n"
+                            "Kd 1 1 1\nmap_Kd " +
+                                texture + "\n");
+        encoder_ = std::make_unique<MeshEncoder>(poses, format_, ascii_, texture, mtl, textures);
         committer_ = std::make_unique<Committer>();
     }
 
@@ -369,10 +451,11 @@ public:
 private:
     static constexpr size_t kInFlight = Committer::kThreads;
 
-    // OBJ frames with a texture: one MTL for the sequence, beside the frames, named after
-    // the pattern's file name without its frame field ("frames/frame_%04d.obj" ->
-    // "frames/frame.mtl"). Returns its name as the frames reference it.
-    std::string write_mtl(const std::string& dir, const std::string& texture) {
+    // OBJ frames with a texture or several materials: one MTL (`text`) for the sequence,
+    // beside the frames, named after the pattern's file name without its frame field
+    // ("frames/frame_%04d.obj" -> "frames/frame.mtl"). Returns its name as the frames
+    // reference it.
+    std::string write_mtl(const std::string& dir, const std::string& text) {
         std::string stem = pattern_ ? std::filesystem::path(pattern_->prefix).filename().string()
                                     : std::filesystem::path(path_).stem().string();
         while (!stem.empty() && (stem.back() == '_' || stem.back() == '.' || stem.back() == '-'))
@@ -380,8 +463,7 @@ private:
         if (stem.empty()) stem = "material";
         const std::string name = stem + ".mtl";
         AtomicFile mtl((std::filesystem::path(dir) / name).string());
-        mtl.write("# keybake: the material of the OBJ frames\nnewmtl keybake\nKd 1 1 1\nmap_Kd " +
-                  texture + "\n");
+        mtl.write(text);
         mtl.commit();
         outputs_.push_back(mtl.path());
         return name;
@@ -430,11 +512,11 @@ public:
     void begin(const BakeContext& context) override {
         const PoseSet& poses = context.poses;
         rest_ = std::make_unique<AtomicFile>(pc2_rest_mesh_path(path_));
-        std::string texture;  // the rest mesh keeps the UVs and names the texture
+        std::string texture;  // the rest mesh keeps the UVs and names the texture(s)
+        const std::string dir = std::filesystem::path(rest_->path()).parent_path().string();
         if (poses.has_uvs() && !poses.texture.empty())
-            texture = texture_reference(
-                poses.texture, std::filesystem::path(rest_->path()).parent_path().string());
-        MeshEncoder(poses, MeshFormat::ply, false, texture)
+            texture = texture_reference(poses.texture, dir);
+        MeshEncoder(poses, MeshFormat::ply, false, texture, {}, material_textures(poses, dir))
             .write(*rest_, poses.positions[0].data(),
                    poses.has_colors() ? poses.colors[0].data() : nullptr);
         cache_ = std::make_unique<AtomicFile>(path_);

@@ -565,6 +565,7 @@ void read_faces(const Header& h, Src& src, Mesh& m) {
                     src.fail("texnumber " + std::to_string(t) + " out of range (" +
                              std::to_string(h.textures.size()) + " TextureFile comments)");
                 if (i == 0 && uint64_t(t) < h.textures.size()) m.texture = h.textures[size_t(t)];
+                if (h.textures.size() >= 2) m.face_materials.push_back(uint32_t(t));
                 continue;
             }
             if (p.role != Role::indices) {
@@ -649,6 +650,14 @@ Mesh parse_ply(const char* data, size_t size, const std::string& name) {
             for (const Property& p : h.elements[size_t(h.face)].props)
                 if (p.role == Role::indices) src.min_index_bytes = type_size(p.type);
         read_body(h, src, m);
+    }
+    // Several TextureFile comments and faces whose texnumber picks among them: a material
+    // per texture (named after it), those the faces use kept.
+    if (h.textures.size() >= 2 && !m.face_materials.empty()) {
+        for (const std::string& t : h.textures) m.materials.push_back({t, {}, t});
+        compact_materials(m);
+    } else {
+        m.face_materials.clear();
     }
     return m;
 }

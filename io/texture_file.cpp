@@ -1,5 +1,6 @@
 #include "io/texture_file.h"
 
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -8,6 +9,11 @@
 namespace kb {
 
 namespace {
+
+constexpr const char* kNotPngOrJpeg =
+    ": not a PNG or JPEG file (glTF embeds only those: convert it)";
+
+std::atomic<TextureConverter> g_converter{nullptr};
 
 uint32_t be32(const unsigned char* p) {
     return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3];
@@ -93,7 +99,7 @@ std::optional<TextureFile> read_texture_file(const std::string& path, std::strin
             return std::nullopt;
         }
     } else {
-        problem = path + ": not a PNG or JPEG file (glTF embeds only those: convert it)";
+        problem = path + kNotPngOrJpeg;
         return std::nullopt;
     }
     if (t.width == 0 || t.height == 0 || t.width > kMaxTextureSide || t.height > kMaxTextureSide ||
@@ -103,6 +109,34 @@ std::optional<TextureFile> read_texture_file(const std::string& path, std::strin
         return std::nullopt;
     }
     return t;
+}
+
+void set_texture_converter(TextureConverter converter) {
+    g_converter.store(converter);
+}
+
+std::optional<TextureFile> read_gltf_texture(const std::string& path, std::string& problem) {
+    std::optional<TextureFile> t = read_texture_file(path, problem);
+    if (t || problem != path + kNotPngOrJpeg) return t;
+    TextureConverter convert = g_converter.load();
+    if (!convert) {
+        problem = path +
+                  ": not a PNG or JPEG file, and converting it to PNG for glTF needs the renderer "
+                  "plugin keybake-render.so (OpenImageIO), which this keybake does not have";
+        return std::nullopt;
+    }
+    TextureFile out;
+    out.path = path;
+    out.mime = "image/png";
+    if (!convert(path, out.bytes, problem)) return std::nullopt;
+    const auto* d = reinterpret_cast<const unsigned char*>(out.bytes.data());
+    if (out.bytes.size() < 24 || std::memcmp(d + 12, "IHDR", 4) != 0) {
+        problem = path + ": the converted PNG has no header";
+        return std::nullopt;
+    }
+    out.width = be32(d + 16);
+    out.height = be32(d + 20);
+    return out;
 }
 
 }  // namespace kb

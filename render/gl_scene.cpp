@@ -42,6 +42,7 @@ in vec3 v_color;
 in vec2 v_uv;
 uniform sampler2D u_texture;  // sRGB: texture() returns linear light
 uniform int u_textured;
+uniform vec3 u_base;  // the material's colour, linear (several materials; else white)
 uniform int u_flat;
 uniform int u_mode;
 uniform vec3 u_up;
@@ -63,6 +64,7 @@ void main() {
     }
     vec3 albedo = pow(clamp(v_color, 0.0, 1.0), vec3(2.2));
     if (u_textured == 1) albedo *= texture(u_texture, v_uv).rgb;
+    albedo *= u_base;
     vec3 key = normalize(vec3(-0.45, 0.62, 0.64));
     vec3 fill = normalize(vec3(0.75, 0.05, 0.45));
     vec3 rim = normalize(vec3(0.15, 0.55, -0.82));
@@ -135,6 +137,7 @@ GlScene::GlScene(const GlContext& context, size_t vertex_count,
     u_wire_ = glGetUniformLocation(program_, "u_wire");
     u_textured_ = glGetUniformLocation(program_, "u_textured");
     u_texture_ = glGetUniformLocation(program_, "u_texture");
+    u_base_ = glGetUniformLocation(program_, "u_base");
 
     glGenVertexArrays(1, &vao_);
     glBindVertexArray(vao_);
@@ -204,11 +207,12 @@ GlScene::~GlScene() {
     glDeleteRenderbuffers(3, renderbuffers_);
     glDeleteBuffers(6, buffers_);
     if (texture_) glDeleteTextures(1, &texture_);
+    if (!textures_.empty()) glDeleteTextures(GLsizei(textures_.size()), textures_.data());
     glDeleteVertexArrays(1, &vao_);
     glDeleteProgram(program_);
 }
 
-void GlScene::set_texture(const float* uvs, const Image& image) {
+void GlScene::set_uvs(const float* uvs) {
     glBindVertexArray(vao_);
     glBindBuffer(GL_ARRAY_BUFFER, buffers_[5]);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertex_count_ * 2 * sizeof(float)), uvs,
@@ -216,9 +220,25 @@ void GlScene::set_texture(const float* uvs, const Image& image) {
     glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
     glEnableVertexAttribArray(3);
     glBindVertexArray(0);
+}
+
+int GlScene::add_texture(const Image& image) {
+    unsigned t = 0;
+    glGenTextures(1, &t);
+    textures_.push_back(t);
+    upload_texture(t, image);
+    return int(textures_.size() - 1);
+}
+
+void GlScene::set_texture(const float* uvs, const Image& image) {
+    set_uvs(uvs);
     if (!texture_) glGenTextures(1, &texture_);
+    upload_texture(texture_, image);
+}
+
+void GlScene::upload_texture(unsigned texture, const Image& image) {
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, texture_);
+    glBindTexture(GL_TEXTURE_2D, texture);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     const bool rgba = image.channels == 4;
     glTexImage2D(GL_TEXTURE_2D, 0, rgba ? GL_SRGB8_ALPHA8 : GL_SRGB8, image.width, image.height, 0,
@@ -276,6 +296,7 @@ void GlScene::draw(const float* positions, const float* normals, const float* co
     glUniform3f(u_wire_, style.wire[0], style.wire[1], style.wire[2]);
     glUniform1i(u_textured_, texture_ ? 1 : 0);
     glUniform1i(u_texture_, 0);
+    glUniform3f(u_base_, 1, 1, 1);
     if (texture_) {
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, texture_);
@@ -286,13 +307,30 @@ void GlScene::draw(const float* positions, const float* normals, const float* co
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(1.0f, 1.0f);
     }
-    if (culled_indices_ > 0) {
+    for (const DrawPart& part : parts_) {  // several materials
+        if (part.count == 0) continue;
+        const bool textured = part.texture >= 0 && size_t(part.texture) < textures_.size();
+        glUniform1i(u_textured_, textured ? 1 : 0);
+        glUniform3f(u_base_, part.color[0], part.color[1], part.color[2]);
+        if (textured) {
+            glActiveTexture(GL_TEXTURE0);
+            glBindTexture(GL_TEXTURE_2D, textures_[size_t(part.texture)]);
+        }
+        if (part.culled) {
+            glEnable(GL_CULL_FACE);
+            glCullFace(GL_BACK);
+        }
+        glDrawElements(GL_TRIANGLES, GLsizei(part.count), GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(part.first * sizeof(uint32_t)));
+        if (part.culled) glDisable(GL_CULL_FACE);
+    }
+    if (parts_.empty() && culled_indices_ > 0) {
         glEnable(GL_CULL_FACE);
         glCullFace(GL_BACK);
         glDrawElements(GL_TRIANGLES, GLsizei(culled_indices_), GL_UNSIGNED_INT, nullptr);
         glDisable(GL_CULL_FACE);
     }
-    if (triangle_indices_ > culled_indices_)
+    if (parts_.empty() && triangle_indices_ > culled_indices_)
         glDrawElements(GL_TRIANGLES, GLsizei(triangle_indices_ - culled_indices_), GL_UNSIGNED_INT,
                        reinterpret_cast<const void*>(culled_indices_ * sizeof(uint32_t)));
     if (style.wireframe) {

@@ -4,6 +4,7 @@
 // current.
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "render/camera.h"
@@ -20,6 +21,16 @@ struct DrawStyle {
     float background[3] = {0.18f, 0.19f, 0.21f};  // sRGB, when not transparent
     float clay[3] = {0.78f, 0.74f, 0.70f};        // sRGB surface colour without vertex colours
     float wire[3] = {0.06f, 0.06f, 0.08f};
+};
+
+// Several materials: one range of the triangles each (indices [first, first + count)),
+// drawn culled or two-sided, with the material's colour (linear RGB, multiplied with the
+// vertex colours) and texture (an add_texture index, or -1).
+struct DrawPart {
+    size_t first = 0, count = 0;
+    bool culled = false;
+    float color[3] = {1, 1, 1};
+    int texture = -1;
 };
 
 class GlScene {
@@ -43,6 +54,12 @@ public:
     // have them), `image` RGBA8 or RGB8, top row first. Uploaded once as an sRGB texture with
     // mipmaps (sampling decodes to linear light), multiplied with the vertex colours.
     void set_texture(const float* uvs, const Image& image);
+    // Several materials: the texture coordinates (when any material has a texture), each
+    // texture uploaded as set_texture does (returns its index), and the parts drawn instead of
+    // the triangles' culled and two-sided ranges.
+    void set_uvs(const float* uvs);
+    int add_texture(const Image& image);
+    void set_parts(std::vector<DrawPart> parts) { parts_ = std::move(parts); }
 
     void draw(const float* positions, const float* normals, const float* colors,
               const Camera& camera, const DrawStyle& style);
@@ -51,9 +68,12 @@ public:
     void read(Image& image, bool transparent);
 
 private:
+    static void upload_texture(unsigned texture, const Image& image);  // sRGB, mipmapped
     unsigned program_ = 0, vao_ = 0, buffers_[6] = {};  // positions normals colors tris edges uvs
     unsigned texture_ = 0;
-    int u_textured_ = -1, u_texture_ = -1;
+    std::vector<unsigned> textures_;  // add_texture's
+    std::vector<DrawPart> parts_;
+    int u_textured_ = -1, u_texture_ = -1, u_base_ = -1;
     unsigned fbo_ = 0, resolve_fbo_ = 0, renderbuffers_[3] = {};
     int width_, height_, samples_ = 1;
     size_t vertex_count_, triangle_indices_, culled_indices_, edge_indices_;

@@ -8,8 +8,66 @@
 
 namespace kb {
 
+namespace {
+
+// Several materials: each material's faces triangulated alone (a face's triangles depend
+// only on it), in material order, into m.triangles, split into parts by culling.
+void prepare_material_parts(const PoseSet& poses, bool cull, RenderMesh& m) {
+    std::vector<std::vector<uint32_t>> groups(poses.materials.size());
+    std::vector<uint32_t> offsets, indices;
+    for (size_t mat = 0; mat < groups.size(); ++mat) {
+        offsets.assign(1, 0);
+        indices.clear();
+        for (size_t f = 0; f < poses.face_count(); ++f) {
+            if (poses.face_materials[f] != mat) continue;
+            indices.insert(indices.end(), poses.face_indices.begin() + poses.face_offsets[f],
+                           poses.face_indices.begin() + poses.face_offsets[f + 1]);
+            offsets.push_back(uint32_t(indices.size()));
+        }
+        groups[mat] = triangulate(poses.positions[0].data(), m.vertex_count, offsets, indices);
+        m.triangles.insert(m.triangles.end(), groups[mat].begin(), groups[mat].end());
+    }
+    std::vector<bool> closed =
+        cull ? closed_outward_triangles(poses.positions[0].data(), m.vertex_count, m.triangles)
+             : std::vector<bool>(m.triangles.size() / 3, false);
+    std::vector<uint32_t> sorted;
+    sorted.reserve(m.triangles.size());
+    size_t t0 = 0;  // the group's first triangle in m.triangles
+    for (size_t mat = 0; mat < groups.size(); ++mat) {
+        const size_t n = groups[mat].size() / 3;
+        for (int pass = 0; pass < 2; ++pass) {
+            RenderMesh::Part part;
+            part.first = sorted.size();
+            part.culled = pass == 0;
+            part.material = uint32_t(mat);
+            for (size_t t = t0; t < t0 + n; ++t)
+                if (closed[t] == (pass == 0))
+                    sorted.insert(sorted.end(), &m.triangles[3 * t], &m.triangles[3 * t] + 3);
+            part.count = sorted.size() - part.first;
+            if (part.count > 0) m.parts.push_back(part);
+        }
+        t0 += n;
+    }
+    m.triangles = std::move(sorted);
+    m.materials.resize(poses.materials.size());
+    for (size_t mat = 0; mat < poses.materials.size(); ++mat) {
+        const std::vector<float>& c = poses.materials[mat].base_color;
+        if (c.size() >= 3)
+            for (int k = 0; k < 3; ++k) m.materials[mat].color[k] = c[size_t(k)];
+    }
+}
+
+}  // namespace
+
 RenderMesh prepare_render_mesh(const PoseSet& poses, bool cull) {
     RenderMesh m;
+    if (poses.has_materials()) {
+        m.vertex_count = poses.vertex_count();
+        m.edges = polygon_edges(poses.face_offsets, poses.face_indices);
+        m.uvs = poses.uvs;
+        prepare_material_parts(poses, cull, m);
+        return m;
+    }
     m.vertex_count = poses.vertex_count();
     m.triangles = triangulate(poses.positions[0].data(), m.vertex_count, poses.face_offsets,
                               poses.face_indices);
@@ -119,6 +177,28 @@ MeshRenderer::MeshRenderer(GlThread& gl, const RenderMesh& mesh, int width, int 
                                       mesh_.edges, width, height, samples, mesh_.closed_triangles);
         if (!mesh_.uvs.empty() && !mesh_.texture.pixels.empty())
             scene_->set_texture(mesh_.uvs.data(), mesh_.texture);
+        if (!mesh_.parts.empty()) {
+            std::vector<int> textures;
+            bool uvs_set = false;
+            for (const RenderMesh::Material& m : mesh_.materials) {
+                textures.push_back(-1);
+                if (mesh_.uvs.empty() || m.texture.pixels.empty()) continue;
+                if (!uvs_set) scene_->set_uvs(mesh_.uvs.data()), uvs_set = true;
+                textures.back() = scene_->add_texture(m.texture);
+            }
+            std::vector<DrawPart> parts;
+            for (const RenderMesh::Part& p : mesh_.parts) {
+                DrawPart d;
+                d.first = p.first;
+                d.count = p.count;
+                d.culled = p.culled;
+                const RenderMesh::Material& m = mesh_.materials[p.material];
+                std::copy(m.color, m.color + 3, d.color);
+                d.texture = textures[p.material];
+                parts.push_back(d);
+            }
+            scene_->set_parts(std::move(parts));
+        }
         samples_ = scene_->samples();
     });
 }

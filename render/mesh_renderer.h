@@ -31,6 +31,21 @@ struct RenderMesh {
     // colours (docs/appearance.md). Empty: plain shading.
     std::vector<float> uvs;
     Image texture;
+    // Several materials (poses.materials): the triangles grouped by material (each group's
+    // closed ones first), one part per group and culling (closed_triangles is then 0), and
+    // each material's colour (linear RGB: the MTL's Kd, white without) and texture (set by
+    // the caller; empty: none).
+    struct Part {
+        size_t first = 0, count = 0;  // indices into `triangles`
+        bool culled = false;
+        uint32_t material = 0;
+    };
+    std::vector<Part> parts;
+    struct Material {
+        float color[3] = {1, 1, 1};
+        Image texture;
+    };
+    std::vector<Material> materials;
 };
 // cull: false draws every triangle two-sided (closed_triangles = 0).
 RenderMesh prepare_render_mesh(const PoseSet& poses, bool cull = true);

@@ -77,9 +77,9 @@ RenderReport run_render_job(const RenderJob& job) {
     RenderMesh mesh = prepare_render_mesh(poses);
     // The base colour texture (checked by the command: a PNG or JPEG within the limits),
     // decoded once and uploaded once; a texture that does not decode is a warning.
-    if (!mesh.uvs.empty() && !poses.texture.empty()) {
+    auto decode = [&report](const std::string& path, Image& out) {
         try {
-            Image image = read_image(poses.texture);
+            Image image = read_image(path);
             if (image.channels != 3 && image.channels != 4) {  // grey (+ alpha): to RGBA
                 Image rgba(image.width, image.height, 4);
                 for (size_t i = 0; i < size_t(image.width) * size_t(image.height); ++i) {
@@ -90,11 +90,25 @@ RenderReport run_render_job(const RenderJob& job) {
                 }
                 image = std::move(rgba);
             }
-            mesh.texture = std::move(image);
+            out = std::move(image);
         } catch (const std::exception& e) {
             report.warnings.push_back(std::string(e.what()) +
                                       ": the texture does not decode; rendered without it");
         }
+    };
+    if (!mesh.uvs.empty() && poses.has_materials()) {  // each material its own texture
+        for (size_t m = 0; m < poses.materials.size(); ++m) {
+            const std::string& path = poses.materials[m].texture;
+            if (path.empty()) continue;
+            size_t same = 0;  // decoded once per distinct file
+            while (same < m && poses.materials[same].texture != path) ++same;
+            if (same < m)
+                mesh.materials[m].texture = mesh.materials[same].texture;
+            else
+                decode(path, mesh.materials[m].texture);
+        }
+    } else if (!mesh.uvs.empty() && !poses.texture.empty()) {
+        decode(poses.texture, mesh.texture);
     }
     report.triangles = mesh.triangles.size() / 3;
     if (mesh.triangles.empty())
