@@ -241,8 +241,9 @@ Command add_bake_command(CLI::App& app) {
     cmd->add_flag("--ascii", s->ascii, "ASCII PLY instead of binary little-endian")
         ->group("Mesh output");
     cmd->add_option("--texture", s->texture,
-                    "Base colour texture (PNG or JPEG) for the outputs, instead of the one the "
-                    "poses name")
+                    "Base colour texture for the outputs (PNG or JPEG; other formats are "
+                    "converted to PNG by the renderer plugin), instead of the one(s) the poses "
+                    "name")
         ->group("Appearance");
     cmd->add_flag("--no-texture", s->no_texture, "Write neither texture coordinates nor a texture")
         ->group("Appearance");
