@@ -47,6 +47,19 @@ inline std::string check_mesh(const Mesh& m) {
         if (m.face_offsets[f + 1] < m.face_offsets[f] + 3) return "a face of fewer than 3 vertices";
     for (uint32_t i : m.face_indices)
         if (i >= v) return "a face index out of range";
+    // Several materials: two or more, one index per face, each one used (core/mesh.h).
+    if (m.materials.empty() != m.face_materials.empty()) return "materials without face materials";
+    if (!m.materials.empty()) {
+        if (m.materials.size() < 2) return "a material list of one";
+        if (m.face_materials.size() != m.face_count()) return "face materials are not #F";
+        std::vector<bool> used(m.materials.size(), false);
+        for (uint32_t i : m.face_materials) {
+            if (i >= m.materials.size()) return "a face material out of range";
+            used[i] = true;
+        }
+        for (bool u : used)
+            if (!u) return "a material no face uses";
+    }
     return {};
 }
 

@@ -737,5 +737,27 @@ TEST(PlyReader, TruncatedAsciiBodies) {
     EXPECT_TRUE(has(msg, "bad.ply: line 16: face 1: the line ends before property")) << msg;
 }
 
+// MeshLab's texnumber over several TextureFile comments: one material per texture the faces
+// use (in texture order, unused ones dropped), an index per face; one texture in use: none.
+TEST(PlyReader, TexnumberGivesOneMaterialPerTextureTheFacesUse) {
+    const std::string head =
+        "ply\nformat ascii 1.0\ncomment TextureFile a.png\ncomment TextureFile unused.png\n"
+        "comment TextureFile b c.png\nelement vertex 4\nproperty float x\nproperty float "
+        "y\nproperty float z\nelement face 3\nproperty list uchar int vertex_indices\n"
+        "property int texnumber\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+    Mesh m = parse(head + "3 0 1 2 2\n3 0 2 3 0\n3 1 2 3 2\n");
+    ASSERT_EQ(m.materials.size(), 2u);
+    EXPECT_EQ(m.materials[0].name, "a.png");
+    EXPECT_EQ(m.materials[0].texture, "a.png");
+    EXPECT_EQ(m.materials[1].texture, "b c.png");
+    EXPECT_TRUE(m.materials[1].base_color.empty());
+    EXPECT_EQ(m.face_materials, (std::vector<uint32_t>{1, 0, 1}));
+    EXPECT_EQ(m.texture, "b c.png");  // face 0's
+    Mesh one = parse(head + "3 0 1 2 1\n3 0 2 3 1\n3 1 2 3 1\n");
+    EXPECT_TRUE(one.materials.empty());
+    EXPECT_TRUE(one.face_materials.empty());
+    EXPECT_EQ(one.texture, "unused.png");
+}
+
 }  // namespace
 }  // namespace kb
