@@ -500,15 +500,18 @@ py::object write_outputs(const py::object& poses, const py::object& output,
             // Poses keep theirs.
             std::vector<float> uvs = given->uvs;
             std::string texture_path = given->texture;
+            std::vector<Material> materials = given->materials;  // and each one's texture
             struct Restore {
                 PoseSet& set;
                 std::vector<float>& uvs;
                 std::string& texture;
+                std::vector<Material>& materials;
                 ~Restore() {
                     set.uvs.swap(uvs);
                     set.texture.swap(texture);
+                    set.materials.swap(materials);
                 }
-            } restore{*given, uvs, texture_path};
+            } restore{*given, uvs, texture_path, materials};
             summary = run_bake(s, given.get(), hooks);
         }
     } catch (const Interrupted&) {
