@@ -458,7 +458,8 @@ py::object json_to_python(const nlohmann::json& j) {
 // Runs a command (run_bake, run_render) on `given` (null: it reads its inputs) with the GIL
 // released and Ctrl-C polled, one at a time under `serial` when set; returns its summary as
 // a dict, its warnings issued as UserWarning when `quiet` (else it printed them). The run
-// may drop the texture (--no-texture, an unreadable one): the caller's Poses keep theirs.
+// may drop the texture (--no-texture, an unreadable one) or the materials' textures: the
+// caller's Poses keep theirs.
 template <class Command>
 py::object run_command(const Poses& given, bool quiet, std::mutex* serial, Command command) {
     Interruption stop;
@@ -475,11 +476,13 @@ py::object run_command(const Poses& given, bool quiet, std::mutex* serial, Comma
                 PoseSet& set;
                 std::vector<float> uvs;
                 std::string texture;
+                std::vector<Material> materials;  // and each one's texture
                 ~Restore() {
                     set.uvs.swap(uvs);
                     set.texture.swap(texture);
+                    set.materials.swap(materials);
                 }
-            } restore{*given, given->uvs, given->texture};
+            } restore{*given, given->uvs, given->texture, given->materials};
             summary = command(given.get(), hooks);
         }
     } catch (const Interrupted&) {
