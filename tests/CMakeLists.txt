@@ -67,14 +67,14 @@ set_tests_properties(SlurmFarm.ArrayCancelResume PROPERTIES
 if(TARGET keybake_python)
   add_test(NAME Python.Module
            COMMAND ${KEYBAKE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest/module
+                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-module
                    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KEYBAKE_BIN=$<TARGET_FILE:keybake>")
   # keybake.render: the renderer plugin from Python, the CLI's bytes (skips without it).
   add_test(NAME Python.Render
            COMMAND ${KEYBAKE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest/render
+                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-render
                    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_render.py)
   set_tests_properties(Python.Render PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KEYBAKE_BIN=$<TARGET_FILE:keybake>")
