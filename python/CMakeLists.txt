@@ -47,7 +47,8 @@ add_custom_target(keybake_python_files ALL DEPENDS ${KB_PY_COPIES})
 add_dependencies(keybake_python keybake_python_files)
 
 # cmake --install build --prefix P: P/lib/python3.X/site-packages/keybake/ (set
-# KEYBAKE_PYTHON_INSTALL_DIR for another place, e.g. lib/python3/dist-packages on Debian).
+# KEYBAKE_PYTHON_INSTALL_DIR for another place, e.g. lib/python3.11/dist-packages with the prefix
+# /usr/local, where Debian's Python and Blender 3.4 look).
 set(KEYBAKE_PYTHON_INSTALL_DIR
     lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages
     CACHE STRING "Where cmake --install puts the keybake Python package, relative to the prefix")
