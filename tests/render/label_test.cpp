@@ -155,9 +155,13 @@ TEST(Label, AMissingFontIsExitThreeNamingIt) {
     auto s = run_keybake({"render", walk_dir(), "--contact-sheet", dir + "/sheet.png"});
     unsetenv("KEYBAKE_FONT");
     EXPECT_EQ(r.code, 3) << r.err;
-    EXPECT_EQ(r.err,
+    // The one message (under ASan, LeakSanitizer's "Suppressions used" report follows it: the
+    // renderer plugin, OSMesa, was loaded before the font was looked for).
+    EXPECT_EQ(r.err.substr(0, r.err.find('\n') + 1),
               "Error: KEYBAKE_FONT=/nonexistent/NoSuchFont.ttf: no such font file (labels and "
-              "contact sheets need a TrueType font)\n");
+              "contact sheets need a TrueType font)\n")
+        << r.err;
+    EXPECT_EQ(r.err.find("Error:", 1), std::string::npos) << r.err;
     EXPECT_EQ(s.code, 3) << s.err;
     EXPECT_TRUE(fs::is_empty(dir));
     // Without labels or a sheet no font is needed.
