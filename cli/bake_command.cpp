@@ -38,6 +38,7 @@ nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline
                         {"total_frames", timeline.frame_count()},
                         {"fps", timeline.fps},
                         {"scheme", scheme_name(scheme)},
+                        {"keyframe_window", scheme_support(scheme, poses.keyframe_count())},
                         {"vertices", poses.vertex_count()},
                         {"faces", poses.face_count()},
                         {"outputs", outputs}};
@@ -50,6 +51,7 @@ nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline
         std::printf("frames %lld..%lld (%lld of %lld) at %.6g fps, scheme %s\n",
                     (long long)range.first, (long long)range.last - 1, (long long)range.count(),
                     (long long)timeline.frame_count(), timeline.fps, scheme_name(scheme));
+    print_dry_run_window(poses, scheme);
     print_dry_run_outputs(outputs);
     return j;
 }
@@ -84,7 +86,11 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
     if (!given_poses) {
         std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
         if (plan.format->companion) own.push_back(plan.format->companion(s.output));
-        read = load_poses(input_paths(s.inputs, s.ext, own), pool, warnings);
+        // Outputs made of blended frames read the keyframes as the window needs them
+        // (core/key_window.h); glTF, which writes every keyframe, reads them all.
+        const bool stream = !sink || sink->needs_positions();
+        read = (stream ? load_poses_streamed : load_poses)(input_paths(s.inputs, s.ext, own), pool,
+                                                           warnings);
     }
     PoseSet& poses = given_poses ? *given_poses : read;
     choose_texture(poses, s.texture, s.no_texture, warnings);
@@ -195,6 +201,11 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
                         {"stale_frames", s.clean ? 0 : stale.size()},
                         {"cleaned", s.clean ? stale.size() : 0},
                         {"warnings", warnings},
+                        {"keyframe_window",
+                         {{"streamed", poses.streamed()},
+                          {"support", scheme_support(scheme, poses.keyframe_count())},
+                          {"read", timings.keys_read},
+                          {"held_peak", timings.keys_peak}}},
                         {"seconds",
                          {{"read", read_seconds},
                           {"blend", timings.blend},

@@ -41,6 +41,21 @@ void print_dry_run_outputs(const std::vector<std::string>& outputs) {
     std::printf("dry run: nothing was written\n");
 }
 
+void print_dry_run_window(const PoseSet& poses, Scheme scheme) {
+    const size_t p = poses.keyframe_count(), w = scheme_support(scheme, p);
+    const char* why = scheme == Scheme::bezier
+                          ? "the global bezier weighs every keyframe in every frame"
+                      : scheme == Scheme::linear ? "a frame blends its two neighbouring keyframes"
+                      : scheme == Scheme::catmull_rom || scheme == Scheme::bspline
+                          ? "a frame blends the four keyframes around it"
+                          : "a frame blends its segment's three keyframes";
+    if (!poses.streamed())
+        std::printf("keyframe window: all %zu keyframes held (%s)\n", p, why);
+    else
+        std::printf("keyframe window: %zu of %zu keyframes held at once, and one read ahead (%s)\n",
+                    w, p, why);
+}
+
 nlohmann::json dry_run_keyframes_json(const PoseSet& poses, const Timeline& timeline) {
     nlohmann::json keys = nlohmann::json::array();
     for (size_t k = 0; k < poses.keyframe_count(); ++k)

@@ -83,6 +83,8 @@ int report_interrupted(int signal, size_t files_kept);
 // last", then "dry run: nothing was written").
 void print_dry_run_keyframes(const PoseSet& poses, const Timeline& timeline);
 void print_dry_run_outputs(const std::vector<std::string>& outputs);
+// "keyframe window: 3 of 60 keyframes held at once (bezier2: ...)", for a streamed set.
+void print_dry_run_window(const PoseSet& poses, Scheme scheme);
 nlohmann::json dry_run_keyframes_json(const PoseSet& poses, const Timeline& timeline);
 
 // --fps --duration --times --times-file --frames, and --scheme, on a subcommand.

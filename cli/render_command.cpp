@@ -57,6 +57,7 @@ nlohmann::json render_dry_run(const RenderFlags& s, const RenderJob& job, const 
                 (long long)job.range.first, (long long)job.range.last - 1,
                 (long long)job.range.count(), (long long)total_frames, s.width, s.height,
                 scheme_name(job.scheme));
+    print_dry_run_window(poses, job.scheme);
     print_dry_run_outputs(outputs);
     return j;
 }
@@ -86,8 +87,8 @@ nlohmann::json run_render(const RenderFlags& s, PoseSet* given_poses, const RunH
     std::vector<std::string> warnings;
     PoseSet read;
     if (!given_poses)
-        read = load_poses(input_paths(s.inputs, s.ext, {s.output, s.contact_sheet, s.html}), pool,
-                          warnings);
+        read = load_poses_streamed(
+            input_paths(s.inputs, s.ext, {s.output, s.contact_sheet, s.html}), pool, warnings);
     PoseSet& poses = given_poses ? *given_poses : read;
     choose_texture(poses, "", s.no_texture, warnings);
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());

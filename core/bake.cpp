@@ -1,89 +1,31 @@
 #include "core/bake.h"
 
-#include <condition_variable>
-#include <exception>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <utility>
 
+#include "core/key_window.h"
 #include "core/stopwatch.h"
+#include "core/worker_thread.h"
 
 namespace kb {
-
-namespace {
-
-// One thread for the whole bake that runs the sink's writes, one at a time, while the loop
-// blends the next frame. Destroying it waits for the write in flight.
-class WriteThread {
-public:
-    WriteThread() : thread_([this] { run(); }) {}
-    ~WriteThread() {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
-        }
-        changed_.notify_all();
-        thread_.join();
-    }
-
-    // Waits for the previous write (rethrowing its error), then starts `job`.
-    void start(std::function<void()> job) {
-        wait();
-        std::lock_guard<std::mutex> lock(mutex_);
-        job_ = std::move(job);
-        busy_ = true;
-        changed_.notify_all();
-    }
-
-    // Waits for the write in flight; rethrows its error.
-    void wait() {
-        std::unique_lock<std::mutex> lock(mutex_);
-        changed_.wait(lock, [this] { return !busy_; });
-        if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-    }
-
-    double seconds() const { return seconds_; }  // in the writes so far (after wait())
-
-private:
-    void run() {
-        std::unique_lock<std::mutex> lock(mutex_);
-        for (;;) {
-            changed_.wait(lock, [this] { return job_ || stop_; });
-            if (!job_) return;
-            std::function<void()> job = std::move(job_);
-            job_ = nullptr;
-            lock.unlock();
-            auto start = std::chrono::steady_clock::now();
-            std::exception_ptr error;
-            try {
-                job();
-            } catch (...) {
-                error = std::current_exception();
-            }
-            lock.lock();
-            seconds_ += seconds_since(start);
-            error_ = error;
-            busy_ = false;
-            changed_.notify_all();
-        }
-    }
-
-    std::mutex mutex_;
-    std::condition_variable changed_;
-    std::function<void()> job_;
-    bool busy_ = false, stop_ = false;
-    std::exception_ptr error_;
-    double seconds_ = 0;
-    std::thread thread_;  // last: starts once the state above exists
-};
-
-}  // namespace
 
 FrameWeights frame_weights(const BakeContext& context, int64_t f) {
     if (context.frame_at) return context.frame_at(f);
     double t = context.timeline.frame_time(f);
     return {t, scheme_weights(context.scheme, context.timeline.key_times, t)};
+}
+
+std::vector<KeyUse> key_uses(const BakeContext& context) {
+    std::vector<KeyUse> uses(context.poses.keyframe_count());
+    for (int64_t f = context.range.first; f < context.range.last; ++f) {
+        if (context.skip && context.skip(f)) continue;
+        for (const KeyWeight& kw : frame_weights(context, f).weights) {
+            KeyUse& u = uses.at(kw.key);
+            if (u.first < 0) u.first = f;
+            u.last = f;
+        }
+    }
+    return uses;
 }
 
 BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
@@ -115,13 +57,16 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
         backend.use_frame_buffers(buffers);
         in_use.emplace(FrameBuffersInUse{backend});
     }
+    // A streamed set: the keyframes each frame uses, then the window that holds them.
+    std::optional<KeyWindow> window;
+    if (blend && poses.streamed()) window.emplace(poses, backend, key_uses(context));
     FrameWeights frames[2];
     int slot = 0, latest = -1;
     std::vector<KeyWeight> latest_weights;
 
     BakeTimings timings;
     sink.begin(context);
-    std::optional<WriteThread> writer;  // after the buffers: destroyed (joined) before them
+    std::optional<WorkerThread> writer;  // after the buffers: destroyed (joined) before them
     if (blend) writer.emplace();
 
     const int64_t total = context.range.count();
@@ -139,6 +84,7 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
             if (latest < 0 || !same_weights(frame.weights, latest_weights)) {
                 int next = latest < 0 ? 0 : 1 - latest;
                 auto start = std::chrono::steady_clock::now();
+                if (window) window->enter(f, frame.weights);
                 backend.blend(frame.weights, positions[next].data(),
                               colors[next].empty() ? nullptr : colors[next].data());
                 timings.blend += seconds_since(start);
@@ -157,6 +103,7 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
         writer->wait();
         timings.write += writer->seconds();
     }
+    if (window) timings.keys_read = window->reads(), timings.keys_peak = window->peak();
     auto finish_start = std::chrono::steady_clock::now();
     sink.finish();
     timings.write += seconds_since(finish_start);

@@ -24,19 +24,24 @@ public:
     std::string name() const override { return "cpu"; }
 
     void blend(const std::vector<KeyWeight>& weights, float* positions, float* colors) override {
-        blend_arrays(poses_.positions, weights, positions);
-        if (colors && poses_.blends_colors()) blend_arrays(poses_.colors, weights, colors);
+        blend_arrays(false, weights, positions);
+        if (colors && poses_.blends_colors()) blend_arrays(true, weights, colors);
     }
 
+    void use_keys(const KeyFrames* keys) override { window_ = keys; }
+
 private:
-    void blend_arrays(const KeyArrays& arrays, const std::vector<KeyWeight>& weights, float* out) {
+    void blend_arrays(bool colors, const std::vector<KeyWeight>& weights, float* out) {
         keys_.clear();
         w_.clear();
         for (const KeyWeight& kw : weights) {
-            keys_.push_back(arrays[kw.key].data());
+            keys_.push_back(window_
+                                ? (colors ? window_->colors(kw.key) : window_->positions(kw.key))
+                            : colors ? poses_.colors[kw.key].data()
+                                     : poses_.positions[kw.key].data());
             w_.push_back(float(kw.weight));
         }
-        size_t n = arrays.length();
+        size_t n = poses_.vertex_count() * (colors ? 4 : 3);
         // Chunks of at least 64k floats (256 KiB) so small meshes do not pay for threads.
         size_t chunk = std::max<size_t>(size_t(1) << 16, n / size_t(4 * pool_.thread_count()) + 1);
         chunk = (chunk + 15) & ~size_t(15);
@@ -49,6 +54,7 @@ private:
 
     const PoseSet& poses_;
     ThreadPool& pool_;
+    const KeyFrames* window_ = nullptr;
     std::vector<const float*> keys_;
     std::vector<float> w_;
 };

@@ -1,5 +1,6 @@
 #include "core/pose_set.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -36,7 +37,7 @@ void check_same_uvs(const std::vector<float>& got, const std::vector<float>& wan
 
 // Materials are static like the faces: the same list (names, colours, textures) and the
 // same material for every face, else InputError naming the pose.
-void check_same_materials(const Mesh& mesh, const PoseSet& set, const std::string& name,
+void check_same_materials(const Mesh& mesh, const Mesh& set, const std::string& name,
                           const std::string& first) {
     const std::string tail = " (all poses must share them, as they share faces)";
     auto count = [](size_t n) {
@@ -64,6 +65,21 @@ void check_same_materials(const Mesh& mesh, const PoseSet& set, const std::strin
 
 }  // namespace
 
+void check_same_topology(const Mesh& first, size_t first_vertices, const std::string& first_name,
+                         const Mesh& mesh, const std::string& name) {
+    if (mesh.vertex_count() != first_vertices)
+        throw InputError(name + ": vertex count " + std::to_string(mesh.vertex_count()) + " vs " +
+                         std::to_string(first_vertices) + " in " + first_name +
+                         " (all poses must share vertices and faces)");
+    if (std::string diff = face_difference(first, mesh); !diff.empty())
+        throw InputError(name + ": " + diff + " from " + first_name +
+                         " (all poses must share vertices and faces)");
+    check_same_uvs(mesh.uvs, first.uvs, "", "vertex", name, first_name);
+    check_same_uvs(mesh.corner_uvs, first.corner_uvs, "per-corner ", "face corner", name,
+                   first_name);
+    check_same_materials(mesh, first, name, first_name);
+}
+
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
     if (set.positions.empty()) {
         set.names.push_back(name);
@@ -79,24 +95,25 @@ std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
         set.face_indices = std::move(mesh.face_indices);
         return {};
     }
-    const std::string& first = set.names.front();
-    if (mesh.vertex_count() != set.vertex_count())
-        throw InputError(name + ": vertex count " + std::to_string(mesh.vertex_count()) + " vs " +
-                         std::to_string(set.vertex_count()) + " in " + first +
-                         " (all poses must share vertices and faces)");
+    // The set's static parts, lent to a Mesh for the comparison and given back.
     Mesh shared;
-    shared.face_offsets.swap(set.face_offsets);
-    shared.face_indices.swap(set.face_indices);
-    std::string diff = face_difference(shared, mesh);
-    shared.face_offsets.swap(set.face_offsets);
-    shared.face_indices.swap(set.face_indices);
-    if (!diff.empty())
-        throw InputError(name + ": " + diff + " from " + first +
-                         " (all poses must share vertices and faces)");
-
-    check_same_uvs(mesh.uvs, set.uvs, "", "vertex", name, first);
-    check_same_uvs(mesh.corner_uvs, set.corner_uvs, "per-corner ", "face corner", name, first);
-    check_same_materials(mesh, set, name, first);
+    auto lend = [&] {
+        shared.face_offsets.swap(set.face_offsets);
+        shared.face_indices.swap(set.face_indices);
+        shared.uvs.swap(set.uvs);
+        shared.corner_uvs.swap(set.corner_uvs);
+        shared.materials.swap(set.materials);
+        shared.face_materials.swap(set.face_materials);
+    };
+    lend();
+    try {
+        check_same_topology(shared, set.vertex_count(), set.names.front(), mesh, name);
+    } catch (...) {
+        lend();
+        throw;
+    }
+    lend();
+    const std::string& first = set.names.front();
 
     // colors.size() == index exactly while every pose so far had colours.
     std::string warning;
@@ -165,6 +182,38 @@ void split_corner_uvs(PoseSet& set) {
     set.corner_uvs.clear();
     set.corner_uvs.shrink_to_fit();
     set.split_sources = std::move(sources);
+}
+
+void read_keyframe(const PoseSet& set, size_t k, std::span<float> positions,
+                   std::span<float> colors) {
+    if (set.source && k != 0) return set.source->read(k, positions, colors);
+    std::ranges::copy(set.positions[k], positions.begin());  // a streamed set holds pose 0
+    if (set.blends_colors()) std::ranges::copy(set.colors[k], colors.begin());
+}
+
+namespace {
+
+class MemoryKeySource final : public KeySource {
+public:
+    explicit MemoryKeySource(PoseSet held) : held_(std::move(held)) {}
+    void read(size_t k, std::span<float> positions, std::span<float> colors) const override {
+        read_keyframe(held_, k, positions, colors);
+    }
+
+private:
+    PoseSet held_;
+};
+
+}  // namespace
+
+PoseSet stream_from_memory(PoseSet held) {
+    PoseSet set = held;  // the static parts, then pose 0 only
+    set.positions.truncate(1);
+    set.colors.truncate(held.has_colors() ? 1 : 0);
+    set.streamed_keys = held.keyframe_count();
+    set.streamed_colors_blend = held.blends_colors();
+    set.source = std::make_shared<MemoryKeySource>(std::move(held));
+    return set;
 }
 
 }  // namespace kb

@@ -1,6 +1,8 @@
 #pragma once
 // The keyframes of one bake: every pose's positions (and colours), one shared face list.
 #include <cstddef>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -9,12 +11,32 @@
 
 namespace kb {
 
+// Where a streamed pose set's keyframes come from: io/ reads them from the pose files
+// (load_poses_streamed), stream_from_memory from a held set.
+class KeySource {
+public:
+    virtual ~KeySource() = default;
+    // Keyframe k (0 <= k < keyframe_count()) into `positions` (#V by 3, #V the set's
+    // vertex_count(), so after split_corner_uvs) and, when the set blends colours, `colors`
+    // (#V by 4; empty otherwise). Safe to call from several threads at once. Throws
+    // InputError when the file no longer reads or no longer matches pose 0.
+    virtual void read(size_t k, std::span<float> positions, std::span<float> colors) const = 0;
+};
+
 struct PoseSet {
     std::vector<std::string> names;  // one per keyframe (the input paths)
-    KeyArrays positions;             // one #V by 3 array per keyframe, in one block
+    // One #V by 3 array per keyframe, in one block; in a streamed set, pose 0's only.
+    KeyArrays positions;
     // Colours: one #V by 4 array per keyframe when every pose has them (blended), one array
-    // (pose 0's, used for every frame) when only some do, or none.
+    // (pose 0's, used for every frame) when only some do, or none. In a streamed set, pose 0's
+    // only (or none).
     KeyArrays colors;
+    // A streamed set: the keyframes are not held but read on demand from `source` (the bake
+    // loop's window, core/key_window.h, holds the ones the next frames need). Null for a held
+    // set, whose `positions` hold every keyframe.
+    std::shared_ptr<const KeySource> source;
+    size_t streamed_keys = 0;            // a streamed set's keyframe count
+    bool streamed_colors_blend = false;  // a streamed set: every pose has colours
     std::vector<uint32_t> face_offsets;  // shared faces, CSR as in Mesh
     std::vector<uint32_t> face_indices;
     // Texture coordinates, static like the faces: pose 0's (#V by 2, v up as in the files),
@@ -35,22 +57,27 @@ struct PoseSet {
     std::vector<Material> materials;
     std::vector<uint32_t> face_materials;
 
-    size_t keyframe_count() const { return positions.size(); }
+    bool streamed() const { return source != nullptr; }
+    size_t keyframe_count() const { return source ? streamed_keys : positions.size(); }
     size_t vertex_count() const { return positions.length() / 3; }
     size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
     bool has_colors() const { return !colors.empty(); }
-    bool blends_colors() const { return colors.size() > 1; }
+    bool blends_colors() const { return source ? streamed_colors_blend : colors.size() > 1; }
     bool has_uvs() const { return !uvs.empty(); }
     bool has_materials() const { return !materials.empty(); }
-    // The colours keyframe k is drawn with: its own when colours blend, else pose 0's, or
-    // null when the poses have none.
+    // The colours keyframe k is drawn with (a held set): its own when colours blend, else
+    // pose 0's, or null when the poses have none.
     const float* key_colors(size_t k) const {
         return blends_colors() ? colors[k].data() : has_colors() ? colors[0].data() : nullptr;
     }
-    // The colours of a blended frame: `blended` (#V by 4) when colours blend, else as above.
+    // The colours of a blended frame: `blended` (#V by 4) when colours blend, else pose 0's,
+    // or null when the poses have none.
     const float* frame_colors(const float* blended) const {
-        return blends_colors() ? blended : key_colors(0);
+        return blends_colors() ? blended : has_colors() ? colors[0].data() : nullptr;
     }
+    // Floats per keyframe of positions (3 #V) and of blended colours (4 #V, or 0).
+    size_t position_floats() const { return positions.length(); }
+    size_t color_floats() const { return blends_colors() ? 4 * vertex_count() : 0; }
 };
 
 // Adds `mesh` as the next keyframe. The first pose defines vertex count, faces and texture
@@ -60,6 +87,21 @@ struct PoseSet {
 // warning to print (or "") when colours are present in some poses but not all (the set falls back
 // to pose 0's).
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name);
+
+// The comparison add_pose makes: `mesh` (pose `name`) against `first` (pose 0 as read, before
+// split_corner_uvs; its positions need not be there: `first_vertices` is its vertex count).
+// Throws InputError as add_pose does; the positions and colours are not compared.
+void check_same_topology(const Mesh& first, size_t first_vertices, const std::string& first_name,
+                         const Mesh& mesh, const std::string& name);
+
+// Keyframe k's positions (position_floats()) and, when colours blend, colours (color_floats())
+// into the arrays given: copied from a held set, read from a streamed set's source.
+void read_keyframe(const PoseSet& set, size_t k, std::span<float> positions,
+                   std::span<float> colors);
+
+// `held` as a streamed set whose source reads its keyframes from memory (tests, benchmarks):
+// every code path of a streamed bake without files.
+PoseSet stream_from_memory(PoseSet held);
 
 // Per-corner texture coordinates -> per-vertex ones, as glTF and the mesh formats need:
 // corners of one vertex that carry different UVs get a vertex each. The first corner of a

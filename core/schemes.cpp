@@ -243,4 +243,24 @@ int scheme_degree(Scheme scheme, size_t keyframes) {
     return 0;
 }
 
+size_t scheme_support(Scheme scheme, size_t keyframes) {
+    size_t n = keyframes;
+    switch (scheme) {
+        case Scheme::linear:
+            n = 2;
+            break;
+        case Scheme::bezier2:
+        case Scheme::bezier2_through:
+            n = 3;
+            break;
+        case Scheme::catmull_rom:
+        case Scheme::bspline:
+            n = 4;
+            break;
+        case Scheme::bezier:
+            break;
+    }
+    return std::min(n, keyframes);
+}
+
 }  // namespace kb

@@ -48,4 +48,10 @@ std::vector<double> scheme_segment_times(Scheme scheme, const std::vector<double
 // quadratic Béziers, 3 for catmull-rom, min(3, p - 1) for bspline, p - 1 for bezier).
 int scheme_degree(Scheme scheme, size_t keyframes);
 
+// The scheme's support: how many keyframes one frame uses at most, so how many the bake
+// loop's window holds (core/key_window.h; docs/schemes.md#the-keyframe-window): 2 for linear,
+// 3 for bezier2 and bezier2-through (the segment's three), 4 for catmull-rom and bspline,
+// every keyframe for the global bezier. Never more than `keyframes`.
+size_t scheme_support(Scheme scheme, size_t keyframes);
+
 }  // namespace kb

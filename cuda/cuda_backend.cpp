@@ -14,6 +14,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "cuda/cuda_backend.h"
 #include "cuda/kernels.h"
@@ -36,6 +37,10 @@ std::string mib(size_t bytes) {
     return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB";
 }
 
+// The keyframes a streamed set's ring is sized for when checking the device has room: the
+// widest local support (4, catmull-rom and bspline) and the one read ahead.
+constexpr size_t kRingKeys = 5;
+
 // Device memory kept free for the runtime and other processes.
 constexpr size_t kReserveBytes = size_t(64) << 20;
 
@@ -47,8 +52,17 @@ struct CudaBackend::Impl {
     size_t vertices = 0;
     size_t chunk = 1;  // vertices per copy-back chunk
     bool blend_colors = false;
-    std::vector<float*> positions, colors;  // device, one array per keyframe
-    float* out_positions = nullptr;         // device, the blended frame
+    std::vector<float*> positions, colors;  // device, one array per keyframe (or null)
+
+    // A streamed set: the ring. Only the keyframes in the bake loop's window are on the
+    // device; one entering takes a free buffer and is uploaded on copy_stream while the
+    // blends of the frames before it run; one leaving gives its buffer back.
+    bool streamed = false;
+    const KeyFrames* window = nullptr;
+    cudaStream_t copy_stream = nullptr;
+    std::vector<cudaEvent_t> uploaded;                // per keyframe in the ring
+    std::vector<float*> free_positions, free_colors;  // ring buffers holding no keyframe
+    float* out_positions = nullptr;                   // device, the blended frame
     float* out_colors = nullptr;
     cudaStream_t streams[2] = {nullptr, nullptr};
     cudaEvent_t chunk_done[2] = {nullptr, nullptr};
@@ -73,6 +87,10 @@ struct CudaBackend::Impl {
         // Nothing in flight may write into memory that is about to go away.
         for (cudaStream_t s : streams)
             if (s) cudaStreamSynchronize(s);
+        if (copy_stream) cudaStreamSynchronize(copy_stream);
+        for (cudaEvent_t e : uploaded)
+            if (e) cudaEventDestroy(e);
+        if (copy_stream) cudaStreamDestroy(copy_stream);
         unregister_buffers();
         for (void* p : device_blocks) cudaFree(p);
         for (void* p : host_blocks) cudaFreeHost(p);
@@ -254,23 +272,35 @@ CudaBackend::CudaBackend(const PoseSet& poses, const CudaOptions& options)
     d.chunk = std::max<size_t>(1, std::min(options.chunk_vertices, m));
     d.args_bytes = p * (2 * sizeof(float*) + sizeof(float));
 
-    size_t needed = p * m * 3 * sizeof(float) + m * 3 * sizeof(float) + d.args_bytes;
-    if (d.blend_colors) needed += p * m * 4 * sizeof(float) + m * 4 * sizeof(float);
+    // A streamed set holds a window of keyframes, at most kRingKeys for the local schemes
+    // (the global bezier holds them all, and the ring grows to them as they enter).
+    d.streamed = poses.streamed();
+    const size_t resident = d.streamed ? std::min(p, kRingKeys) : p;
+    size_t needed = resident * m * 3 * sizeof(float) + m * 3 * sizeof(float) + d.args_bytes;
+    if (d.blend_colors) needed += resident * m * 4 * sizeof(float) + m * 4 * sizeof(float);
     size_t available = d.available_bytes();
     if (needed > available)
-        throw CudaMemoryError("the " + std::to_string(p) + " poses of " + std::to_string(m) +
-                              " vertices need " + mib(needed) + " of device memory and " + d.name +
-                              " has " + mib(available) + " available: they do not fit");
+        throw CudaMemoryError("the " + std::to_string(resident) + (d.streamed ? " resident" : "") +
+                              " poses of " + std::to_string(m) + " vertices need " + mib(needed) +
+                              " of device memory and " + d.name + " has " + mib(available) +
+                              " available: they do not fit");
 
-    for (size_t k = 0; k < p; ++k) {
-        d.positions.push_back(d.device_alloc<float>(3 * m, "keyframe positions"));
-        d.upload(d.positions.back(), poses.positions[k]);
-    }
-    if (d.blend_colors)
+    if (d.streamed) {
+        d.positions.assign(p, nullptr);
+        if (d.blend_colors) d.colors.assign(p, nullptr);
+        d.uploaded.assign(p, nullptr);
+        check(cudaStreamCreateWithFlags(&d.copy_stream, cudaStreamNonBlocking), "cudaStreamCreate");
+    } else {
         for (size_t k = 0; k < p; ++k) {
-            d.colors.push_back(d.device_alloc<float>(4 * m, "keyframe colours"));
-            d.upload(d.colors.back(), poses.colors[k]);
+            d.positions.push_back(d.device_alloc<float>(3 * m, "keyframe positions"));
+            d.upload(d.positions.back(), poses.positions[k]);
         }
+        if (d.blend_colors)
+            for (size_t k = 0; k < p; ++k) {
+                d.colors.push_back(d.device_alloc<float>(4 * m, "keyframe colours"));
+                d.upload(d.colors.back(), poses.colors[k]);
+            }
+    }
     d.out_positions = d.device_alloc<float>(3 * m, "the blended frame");
     if (d.blend_colors) d.out_colors = d.device_alloc<float>(4 * m, "the blended colours");
     d.device_args = d.device_alloc<char>(d.args_bytes, "the weights");
@@ -305,6 +335,11 @@ void CudaBackend::blend(const std::vector<KeyWeight>& weights, float* positions,
         if (kw.key >= d.positions.size())
             throw std::out_of_range("CudaBackend::blend: keyframe " + std::to_string(kw.key) +
                                     " of " + std::to_string(d.positions.size()));
+    if (d.streamed)
+        for (const KeyWeight& kw : weights)
+            if (!d.positions[kw.key])
+                throw std::logic_error("CudaBackend::blend: keyframe " + std::to_string(kw.key) +
+                                       " is not in the window (key_entered)");
     d.transfers.frames += 1;
     if (weights.empty()) {  // the empty sum, as the CPU backend computes it
         std::fill(positions, positions + 3 * d.vertices, 0.0f);
@@ -312,9 +347,60 @@ void CudaBackend::blend(const std::vector<KeyWeight>& weights, float* positions,
         return;
     }
     check(cudaSetDevice(0), "cudaSetDevice");
+    // A ring keyframe's upload (on the copy stream) completes before the kernels read it.
+    if (d.streamed)
+        for (const KeyWeight& kw : weights)
+            check(cudaStreamWaitEvent(d.streams[0], d.uploaded[kw.key], 0), "cudaStreamWaitEvent");
     if (weights.size() > size_t(kMaxFixedKeys)) return d.blend_any(weights, positions, colors);
     d.blend_fixed(weights, d.positions, 3, d.out_positions, positions);
     if (colors && d.blend_colors) d.blend_fixed(weights, d.colors, 4, d.out_colors, colors);
+}
+
+void CudaBackend::use_keys(const KeyFrames* keys) {
+    impl_->window = keys;
+}
+
+void CudaBackend::key_entered(size_t k) {
+    Impl& d = *impl_;
+    if (!d.streamed) return;  // a held set is on the device already
+    if (!d.window) throw std::logic_error("CudaBackend::key_entered without use_keys");
+    if (k >= d.positions.size() || d.positions[k])
+        throw std::logic_error("CudaBackend::key_entered: keyframe " + std::to_string(k));
+    check(cudaSetDevice(0), "cudaSetDevice");
+    const size_t m = d.vertices;
+    auto take = [&d](std::vector<float*>& free, size_t floats, const char* what) {
+        if (free.empty()) return d.device_alloc<float>(floats, what);
+        float* b = free.back();
+        free.pop_back();
+        return b;
+    };
+    auto send = [&d](float* to, const float* from, size_t floats) {
+        check(cudaMemcpyAsync(to, from, floats * sizeof(float), cudaMemcpyHostToDevice,
+                              d.copy_stream),
+              "uploading a keyframe (cudaMemcpyAsync)");
+        d.transfers.keyframe_bytes += floats * sizeof(float);
+        d.transfers.keyframe_copies += 1;
+    };
+    d.positions[k] = take(d.free_positions, 3 * m, "keyframe positions");
+    send(d.positions[k], d.window->positions(k), 3 * m);
+    if (d.blend_colors) {
+        d.colors[k] = take(d.free_colors, 4 * m, "keyframe colours");
+        send(d.colors[k], d.window->colors(k), 4 * m);
+    }
+    check(cudaEventCreateWithFlags(&d.uploaded[k], cudaEventDisableTiming), "cudaEventCreate");
+    check(cudaEventRecord(d.uploaded[k], d.copy_stream), "cudaEventRecord");
+}
+
+void CudaBackend::key_left(size_t k) {
+    Impl& d = *impl_;
+    if (!d.streamed || k >= d.positions.size() || !d.positions[k]) return;
+    // blend() returns once its frame is back on the host, so no kernel reads the buffer now;
+    // its upload has long finished, but the host array is about to be reused.
+    check(cudaEventSynchronize(d.uploaded[k]), "uploading a keyframe");
+    cudaEventDestroy(d.uploaded[k]);
+    d.uploaded[k] = nullptr;
+    d.free_positions.push_back(std::exchange(d.positions[k], nullptr));
+    if (d.blend_colors) d.free_colors.push_back(std::exchange(d.colors[k], nullptr));
 }
 
 void CudaBackend::set_triangles(const std::vector<uint32_t>& triangles) {

@@ -62,7 +62,8 @@ struct CudaMemoryError : UnavailableError {
 
 class CudaBackend final : public Backend {
 public:
-    // Uploads every keyframe (and colour array) of `poses` to device 0. Throws
+    // Uploads every keyframe (and colour array) of a held `poses` to device 0 (a streamed
+    // set's keyframes are uploaded as they enter the bake loop's window). Throws
     // CudaMemoryError when they do not fit, UnavailableError when no device is usable,
     // std::runtime_error naming the call on any other CUDA failure. `poses` is read only
     // here: the backend keeps its own device copy.
@@ -77,6 +78,12 @@ public:
     // copied back straight into it, chunk by chunk, with no staging copy on the host. A
     // buffer that cannot be pinned is used through the staging buffers as before.
     void use_frame_buffers(const std::vector<HostBuffer>& buffers) override;
+    // A streamed set (docs/cuda.md#the-keyframe-ring): only the window's keyframes are on
+    // the device, each uploaded on a copy stream when it enters (overlapping the blends of
+    // the frames before it) into a buffer of the ring, which it gives back when it leaves.
+    void use_keys(const KeyFrames* keys) override;
+    void key_entered(size_t k) override;
+    void key_left(size_t k) override;
 
     // Uploads the triangles (#T by 3 indices, as from core/triangulate.h) and their
     // vertex -> triangle lists, once, for blend_with_normals.

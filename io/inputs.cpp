@@ -275,6 +275,21 @@ std::vector<std::string> expand_inputs(const std::vector<std::string>& args,
     return expander.finish();
 }
 
+void resolve_textures(Mesh& mesh, const std::string& path, bool first) {
+    // A PLY's TextureFile is relative to its file (as MeshLab and Blender write it); the OBJ
+    // reader resolves map_Kd against its MTL already.
+    if (lower_extension(path) != ".ply") return;
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    auto resolve = [&dir](std::string& texture) {
+        if (texture.empty()) return;
+        std::filesystem::path t(texture);
+        if (t.is_relative()) t = dir / t;
+        texture = t.lexically_normal().string();
+    };
+    if (first) resolve(mesh.texture);
+    for (Material& m : mesh.materials) resolve(m.texture);
+}
+
 PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
                    std::vector<std::string>& warnings) {
     PoseSet set;
@@ -289,21 +304,7 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
             // A pose of no vertices would bake into empty (and, for glTF, invalid) files.
             if (start + i == 0 && meshes[i].vertex_count() == 0)
                 throw InputError(paths[0] + ": no vertices (nothing to bake)");
-            // A PLY's TextureFile is relative to its file (as MeshLab and Blender write it);
-            // the OBJ reader resolves map_Kd against its MTL already. Pose 0's texture, and
-            // every pose's materials (compared across poses as resolved).
-            if (lower_extension(paths[start + i]) == ".ply") {
-                const std::filesystem::path dir =
-                    std::filesystem::path(paths[start + i]).parent_path();
-                auto resolve = [&dir](std::string& texture) {
-                    if (texture.empty()) return;
-                    std::filesystem::path t(texture);
-                    if (t.is_relative()) t = dir / t;
-                    texture = t.lexically_normal().string();
-                };
-                if (start + i == 0) resolve(meshes[i].texture);
-                for (Material& m : meshes[i].materials) resolve(m.texture);
-            }
+            resolve_textures(meshes[i], paths[start + i], start + i == 0);
             std::string w = add_pose(set, std::move(meshes[i]), paths[start + i]);
             meshes[i] = Mesh();
             if (start + i == 0) {  // one block for every pose's positions (and colours)

@@ -26,23 +26,38 @@ void RenderSink::write_frame(const Frame& frame) {
     encoder_.submit(frame.index, std::move(image));
 }
 
+namespace {
+
+// Grows a box over the frames the bake loop hands it.
+class BoundsSink final : public FrameSink {
+public:
+    explicit BoundsSink(size_t vertices) : m_(vertices) {}
+    void write_frame(const Frame& frame) override {
+        if (!first_ && same_weights(frame.weights, last_)) return;  // the same frame again
+        grow_bounds(bounds_, mesh_bounds(frame.positions, m_), first_);
+        last_ = frame.weights;
+    }
+    Bounds bounds() const { return bounds_; }
+
+private:
+    size_t m_;
+    Bounds bounds_;
+    bool first_ = true;
+    std::vector<KeyWeight> last_;
+};
+
+}  // namespace
+
 Bounds bounds_over_frames(Backend& backend, const BakeContext& context, FrameRange range,
                           const std::atomic<int>* cancel) {
-    const PoseSet& poses = context.poses;
-    const size_t m = poses.vertex_count();
-    std::vector<float> positions(3 * m), colors(poses.blends_colors() ? 4 * m : 0);
-    Bounds all;
-    bool first = true;
-    std::vector<KeyWeight> last;
-    for (int64_t f = range.first; f < range.last; ++f) {
-        if (cancel && cancel->load()) throw Cancelled{cancel->load()};
-        std::vector<KeyWeight> w = frame_weights(context, f).weights;
-        if (f > range.first && same_weights(w, last)) continue;
-        backend.blend(w, positions.data(), colors.empty() ? nullptr : colors.data());
-        grow_bounds(all, mesh_bounds(positions.data(), m), first);
-        last = std::move(w);
-    }
-    return all;
+    BakeContext frames = context;
+    frames.range = range;
+    frames.skip = {};
+    BoundsSink sink(context.poses.vertex_count());
+    BakeHooks hooks;
+    hooks.cancel = cancel;
+    bake(frames, backend, sink, hooks);
+    return sink.bounds();
 }
 
 }  // namespace kb
