@@ -99,6 +99,9 @@ void KeyWindow::start_ahead() {
            (held_[by_first_[next_first_]] || done_[by_first_[next_first_]]))
         ++next_first_;
     if (next_first_ == by_first_.size()) return;
+    // One keyframe ahead only: not while the last one read ahead is still waiting for its
+    // first frame.
+    if (next_first_ > 0 && uses_[by_first_[next_first_ - 1]].first > frame_) return;
     const size_t k = by_first_[next_first_];
     if (k == 0) return read_now(0);  // held by the pose set: nothing to read
     ahead_ = k;
@@ -117,6 +120,7 @@ void KeyWindow::drop(size_t k) {
 }
 
 void KeyWindow::enter(int64_t f, const std::vector<KeyWeight>& weights) {
+    frame_ = f;
     // The keyframes whose last frame has passed.
     while (next_last_ < by_last_.size() && uses_[by_last_[next_last_]].last < f) {
         const size_t k = by_last_[next_last_++];

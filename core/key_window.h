@@ -65,6 +65,7 @@ private:
     std::vector<std::unique_ptr<Slot>> spare_;  // dropped slots, reused
     std::vector<size_t> by_first_, by_last_;    // the used keyframes in order of first, last use
     size_t next_first_ = 0, next_last_ = 0;     // positions in them
+    int64_t frame_ = -1;                        // the frame entered last
     std::optional<size_t> ahead_;               // the keyframe the worker is reading
     std::unique_ptr<Slot> ahead_slot_;
     size_t reads_ = 0, peak_ = 0, resident_ = 0;

@@ -58,11 +58,11 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
 // pose 0 and reads every other keyframe from its file when the bake loop's window needs it.
 // Before returning, every other pose is checked against pose 0 on the pool (one file per
 // thread), keeping none of its data: a binary PLY whose header is pose 0's byte for byte is
-// read only for its face section (after the vertex records, found by seeking), which must
-// equal pose 0's byte for byte; any other pose (another format, another header, other face
-// bytes) is read whole and compared as load_poses compares it. A difference is the
-// InputError load_poses gives for the first such pose in order. Per-vertex texture
-// coordinates of a pose checked by its face section are compared when the window reads it.
+// read only for its face section (after the vertex records, found by seeking) and the
+// texture coordinate fields of its vertex records, which must equal pose 0's byte for byte;
+// any other pose (another format, another header, other bytes) is read whole and compared as
+// load_poses compares it. A difference is the InputError load_poses gives for the first such
+// pose in order, before anything is written.
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings);
 

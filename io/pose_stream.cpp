@@ -50,7 +50,17 @@ struct PlyLayout {
     std::string header;
     uint64_t faces_at = 0;
     uint64_t size = 0;
+    // The vertex records (before the faces) and, in each, the texture coordinate properties
+    // (offset, bytes): static like the faces, compared too.
+    uint64_t vertices_at = 0, vertex_stride = 0, vertex_count = 0;
+    std::vector<std::pair<uint32_t, uint32_t>> uv_fields;
 };
+
+// The property names the PLY reader takes for texture coordinates (io/ply_reader.cpp).
+bool is_uv_name(const std::string& n) {
+    return n == "s" || n == "u" || n == "texture_u" || n == "texture_s" || n == "t" || n == "v" ||
+           n == "texture_v" || n == "texture_t";
+}
 
 int ply_type_size(const std::string& t) {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
@@ -97,12 +107,17 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
 
     std::istringstream lines(h);
     std::string line;
-    bool binary = false, lists = false, counting = true;
+    bool binary = false, lists = false, counting = true, vertex = false;
     uint64_t offset = end, count = 0, stride = 0;
+    std::vector<std::pair<uint32_t, uint32_t>> uvs;  // of the element being described
     auto close_element = [&]() -> bool {  // adds the element just described before "face"
-        if (!counting) return true;
+        if (!counting) return !(vertex && !uvs.empty());  // UVs after the faces: read whole
         if (lists) return false;
         if (stride != 0 && count > (UINT64_MAX - offset) / stride) return false;
+        if (vertex) {
+            layout.vertices_at = offset, layout.vertex_stride = stride;
+            layout.vertex_count = count, layout.uv_fields = uvs;
+        }
         offset += count * stride;
         return true;
     };
@@ -128,15 +143,19 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
                 found = true;
             }
             in_element = true;
+            vertex = name == "vertex";
             count = c, stride = 0, lists = false;
+            uvs.clear();
         } else if (w == "property" && in_element) {
-            std::string type;
+            std::string type, name;
             words >> type;
             if (type == "list") {
                 lists = true;
             } else {
                 int size = ply_type_size(type);
-                if (size == 0) return std::nullopt;
+                if (size == 0 || stride > 65536) return std::nullopt;
+                words >> name;
+                if (is_uv_name(name)) uvs.emplace_back(uint32_t(stride), uint32_t(size));
                 stride += uint64_t(size);
             }
         }
@@ -147,23 +166,44 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
     return layout;
 }
 
-// Pose 0's face section, what the other poses' are compared with.
+// Pose 0's face section and texture coordinates, what the other poses' are compared with.
 struct FaceBytes {
     PlyLayout layout;
     std::string bytes;  // [faces_at, size) of pose 0
+    std::string uvs;    // the texture coordinate fields of each vertex record, in order
 };
+
+// The texture coordinate fields of every vertex record, read in chunks of records.
+bool uv_bytes(int fd, const PlyLayout& layout, std::string& out) {
+    out.clear();
+    if (layout.uv_fields.empty()) return true;
+    const size_t stride = size_t(layout.vertex_stride);
+    const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
+    std::string chunk;
+    for (uint64_t v = 0; v < layout.vertex_count; v += per_chunk) {
+        const size_t n = size_t(std::min<uint64_t>(per_chunk, layout.vertex_count - v));
+        chunk.resize(n * stride);
+        if (!read_at(fd, chunk.data(), chunk.size(), layout.vertices_at + v * stride)) return false;
+        for (size_t i = 0; i < n; ++i)
+            for (const auto& [at, size] : layout.uv_fields)
+                out.append(chunk.data() + i * stride + at, size);
+    }
+    return true;
+}
 
 std::optional<FaceBytes> face_bytes(const std::string& path) {
     Fd file(path);
     std::optional<PlyLayout> layout = binary_ply_layout(file.fd);
     if (!layout) return std::nullopt;
-    FaceBytes f{*layout, std::string(size_t(layout->size - layout->faces_at), '\0')};
+    FaceBytes f{*layout, std::string(size_t(layout->size - layout->faces_at), '\0'), {}};
     if (!read_at(file.fd, f.bytes.data(), f.bytes.size(), layout->faces_at)) return std::nullopt;
+    if (!uv_bytes(file.fd, *layout, f.uvs)) return std::nullopt;
     return f;
 }
 
-// True when the pose at `path` is pose 0's header and face section byte for byte: its faces,
-// per-corner texture coordinates, materials and colour properties are pose 0's.
+// True when the pose at `path` is pose 0's header, face section and per-vertex texture
+// coordinates byte for byte: its faces, texture coordinates, materials and colour properties
+// are pose 0's.
 bool same_face_bytes(const std::string& path, const FaceBytes& first) {
     Fd file(path);
     std::optional<PlyLayout> layout = binary_ply_layout(file.fd);
@@ -177,12 +217,13 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
         if (!read_at(file.fd, chunk.data(), n, layout->faces_at + at)) return false;
         if (std::memcmp(chunk.data(), first.bytes.data() + at, n) != 0) return false;
     }
-    return true;
+    std::string uvs;
+    return uv_bytes(file.fd, *layout, uvs) && uvs == first.uvs;
 }
 
-// Reads keyframe k from its file when the window asks, checked again against pose 0 (the
-// file may have been checked by its face bytes only, which leave out per-vertex texture
-// coordinates) and extended by the vertices split_corner_uvs added.
+// Reads keyframe k from its file when the window asks, checked again against pose 0 (it is
+// cheap next to reading, and a file may have been replaced since the check), extended by the
+// vertices split_corner_uvs added.
 class FileKeySource final : public KeySource {
 public:
     FileKeySource(std::vector<std::string> paths, Mesh first, size_t vertices,

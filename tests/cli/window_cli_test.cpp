@@ -1,0 +1,229 @@
+// The keyframe window from the command line (docs/schemes.md#the-keyframe-window): a slice
+// reads only the keyframes its frames use and equals the same frames of a whole run, memory
+// does not grow with the keyframe count, and a pose that differs anywhere in a long sequence
+// is still exit 2 naming it, with nothing written.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/schemes.h"
+#include "io/mesh_reader.h"
+#include "samples/figure/blender_ply.h"
+#include "samples/figure/figure.h"
+#include "tests/support/fixtures.h"
+
+namespace kb::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `keyframes` walk poses of the procedural figure as Blender's PLY exporter writes them.
+std::string figure_dir(const std::string& name, int keyframes, size_t vertices) {
+    std::string dir = scratch_dir(name);
+    FigureOptions o;
+    o.keyframes = keyframes;
+    o.target_vertices = vertices;
+    o.motion = FigureOptions::Motion::walk;
+    std::vector<Mesh> poses = make_figure_poses(o);
+    char file[32];
+    for (size_t k = 0; k < poses.size(); ++k) {
+        std::snprintf(file, sizeof file, "/walk_%03zu.ply", k);
+        write_blender_ply(dir + file, poses[k]);
+    }
+    return dir;
+}
+
+std::string pose_path(const std::string& dir, size_t k) {
+    char file[32];
+    std::snprintf(file, sizeof file, "/walk_%03zu.ply", k);
+    return dir + file;
+}
+
+size_t file_count(const std::string& dir) {
+    if (!fs::exists(dir)) return 0;
+    return size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+nlohmann::json run_json(const std::vector<std::string>& args) {
+    RunResult r = run_keybake(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+}
+
+TEST(KeyframeWindow, ASliceReadsOnlyItsKeyframesAndEqualsTheWholeRun) {
+    const std::string in = figure_dir("window_slice", 40, 3000);
+    const std::string out = scratch_dir("window_slice_out");
+    nlohmann::json whole = run_json({"bake", in, "-o", out + "/whole/f_%04d.ply", "--json", "-q"});
+    ASSERT_TRUE(whole["keyframe_window"]["streamed"].get<bool>());
+    EXPECT_EQ(whole["keyframe_window"]["support"], 3);
+    EXPECT_EQ(whole["keyframe_window"]["read"], 39) << "each keyframe but pose 0 read once";
+    EXPECT_LE(whole["keyframe_window"]["held_peak"].get<int>(), 4);
+    const int64_t total = whole["total_frames"].get<int64_t>();
+    for (const char* scheme : {"bezier2", "catmull-rom", "linear"}) {
+        const std::string dir = out + "/" + scheme;
+        const int64_t a = total / 2, b = a + 5;
+        nlohmann::json slice =
+            run_json({"bake", in, "-o", dir + "/f_%04d.ply", "--scheme", scheme, "--frames",
+                      std::to_string(a) + ":" + std::to_string(b), "--json", "-q"});
+        // Exactly the keyframes (but pose 0) that frames a..b-1 weigh.
+        std::set<uint32_t> used;
+        const auto key_times = whole["key_times"].get<std::vector<double>>();
+        const double fps = whole["fps"].get<double>();
+        for (int64_t f = a; f < b; ++f)
+            for (const KeyWeight& kw : scheme_weights(*parse_scheme(scheme), key_times, f / fps))
+                if (kw.key != 0) used.insert(kw.key);
+        EXPECT_EQ(slice["keyframe_window"]["read"].get<size_t>(), used.size()) << scheme;
+        EXPECT_LE(used.size(), 5u) << scheme;
+        EXPECT_LE(slice["keyframe_window"]["held_peak"].get<size_t>(), used.size() + 1) << scheme;
+        nlohmann::json ref = run_json(
+            {"bake", in, "-o", dir + "_whole/f_%04d.ply", "--scheme", scheme, "--json", "-q"});
+        char name[32];
+        for (int64_t f = a; f < b; ++f) {
+            std::snprintf(name, sizeof name, "/f_%04lld.ply", (long long)f);
+            EXPECT_EQ(read_file(dir + name), read_file(dir + "_whole" + name))
+                << scheme << " frame " << f;
+        }
+    }
+}
+
+// Peak memory of a slice does not follow the keyframe count: 60 keyframes within 15 % of 10.
+TEST(KeyframeWindow, ASlicesPeakMemoryIsFlatInTheKeyframeCount) {
+    long rss[2] = {0, 0};
+    int keys[2] = {10, 60};
+    for (int i = 0; i < 2; ++i) {
+        const std::string in = figure_dir("window_rss_" + std::to_string(keys[i]), keys[i], 40000);
+        const std::string out = scratch_dir("window_rss_out_" + std::to_string(keys[i]));
+        RunResult r = run_keybake(
+            {"bake", in, "-o", out + "/f_%04d.ply", "--frames", "0:10", "--json", "-q"});
+        ASSERT_EQ(r.code, 0) << r.err;
+        rss[i] = r.max_rss_kib;
+        fs::remove_all(in);
+    }
+    // Held, the 60 keyframes of 40k vertices alone would add 60 * 40k * 12 bytes = 28 MB.
+    EXPECT_LE(double(rss[1]), 1.15 * double(rss[0]))
+        << "10 keyframes: " << rss[0] << " KiB, 60: " << rss[1] << " KiB";
+}
+
+// Pose 37 of 40 with one face changed: exit 2 naming it before any frame is written, for a
+// whole run and for a slice that never uses it; per-frame meshes and PC2 alike.
+TEST(KeyframeWindow, ALateDifferentPoseIsExitTwoWithNothingWritten) {
+    const std::string in = figure_dir("window_late", 40, 2000);
+    {
+        Mesh m = make_figure_poses(
+            {.keyframes = 40, .target_vertices = 2000, .motion = FigureOptions::Motion::walk})[37];
+        std::swap(m.face_indices[0], m.face_indices[1]);  // face 0's corners rotated
+        write_blender_ply(pose_path(in, 37), m);
+    }
+    const std::string out = scratch_dir("window_late_out");
+    for (const std::vector<std::string>& extra :
+         std::vector<std::vector<std::string>>{{"-o", out + "/whole/f_%04d.ply"},
+                                               {"-o", out + "/slice/f_%04d.ply", "--frames", "0:3"},
+                                               {"-o", out + "/anim.pc2", "--frames", "0:3"}}) {
+        std::vector<std::string> args = {"bake", in};
+        args.insert(args.end(), extra.begin(), extra.end());
+        RunResult r = run_keybake(args);
+        EXPECT_EQ(r.code, 2) << extra[1];
+        EXPECT_NE(r.err.find(pose_path(in, 37)), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("face 0 differs"), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(file_count(out + "/whole"), 0u);
+    EXPECT_EQ(file_count(out + "/slice"), 0u);
+    EXPECT_FALSE(fs::exists(out + "/anim.pc2"));
+}
+
+// A pose written another way (ASCII PLY, its own header) is read whole and compared by
+// value: the same topology is accepted and bakes the same frames, byte for byte.
+TEST(KeyframeWindow, APoseInAnotherLayoutIsComparedByValue) {
+    const std::string in = figure_dir("window_ascii", 12, 800);
+    const std::string out = scratch_dir("window_ascii_out");
+    nlohmann::json ref = run_json({"bake", in, "-o", out + "/ref/f_%04d.ply", "--json", "-q"});
+    {  // pose 7 as ASCII PLY: the same positions (printed exactly), colours and faces
+        const Mesh m = read_mesh(pose_path(in, 7));
+        ASSERT_TRUE(m.has_colors());
+        std::ofstream f(pose_path(in, 7));
+        f << "ply\nformat ascii 1.0\ncomment written by hand\nelement vertex " << m.vertex_count()
+          << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+             "property uchar green\nproperty uchar blue\nproperty uchar alpha\nelement face "
+          << m.face_count() << "\nproperty list uchar int vertex_indices\nend_header\n";
+        char v[160];
+        for (size_t i = 0; i < m.vertex_count(); ++i) {
+            const float* p = &m.positions[3 * i];
+            const float* c = &m.colors[4 * i];
+            std::snprintf(v, sizeof v, "%.9g %.9g %.9g %d %d %d %d\n", double(p[0]), double(p[1]),
+                          double(p[2]), int(std::lround(c[0] * 255)), int(std::lround(c[1] * 255)),
+                          int(std::lround(c[2] * 255)), int(std::lround(c[3] * 255)));
+            f << v;
+        }
+        for (size_t face = 0; face < m.face_count(); ++face) {
+            f << m.face_offsets[face + 1] - m.face_offsets[face];
+            for (uint32_t c = m.face_offsets[face]; c < m.face_offsets[face + 1]; ++c)
+                f << ' ' << m.face_indices[c];
+            f << '\n';
+        }
+    }
+    nlohmann::json mixed = run_json({"bake", in, "-o", out + "/mixed/f_%04d.ply", "--json", "-q"});
+    EXPECT_EQ(mixed["warnings"].size(), 0u) << mixed["warnings"].dump();
+    const int64_t frames = ref["frames"].get<int64_t>();
+    ASSERT_EQ(mixed["frames"], frames);
+    char name[32];
+    for (int64_t f = 0; f < frames; ++f) {
+        std::snprintf(name, sizeof name, "/f_%04lld.ply", (long long)f);
+        ASSERT_EQ(read_file(out + "/mixed" + name), read_file(out + "/ref" + name)) << name;
+    }
+}
+
+// Texture coordinates are static like the faces: a late pose whose UVs differ (binary PLY,
+// same header and faces as pose 0) is exit 2 naming it, with nothing written.
+TEST(KeyframeWindow, ALatePoseWithOtherTextureCoordinatesIsExitTwo) {
+    const std::string in = scratch_dir("window_uv");
+    // A strip of quads, 200 vertices, with s t; pose k moves along z.
+    auto write = [&](const std::string& path, float z, float uv_shift) {
+        const int n = 100;
+        std::string body;
+        auto put = [&body](const void* p, size_t bytes) {
+            body.append(static_cast<const char*>(p), bytes);
+        };
+        for (int i = 0; i < n; ++i)
+            for (int row = 0; row < 2; ++row) {
+                float v[5] = {float(i), float(row), z * float(i % 7), float(i) / n,
+                              float(row) + (i == 60 ? uv_shift : 0.0f)};
+                put(v, sizeof v);
+            }
+        for (int i = 0; i + 1 < n; ++i) {
+            unsigned char c = 4;
+            int f[4] = {2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1};
+            put(&c, 1);
+            put(f, sizeof f);
+        }
+        std::string header =
+            "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(2 * n) +
+            "\nproperty float x\nproperty float y\nproperty float z\n"
+            "property float s\nproperty float t\nelement face " +
+            std::to_string(n - 1) + "\nproperty list uchar int vertex_indices\nend_header\n";
+        write_file(path, header + body);
+    };
+    for (int k = 0; k < 30; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/strip_%02d.ply", k);
+        write(in + name, 0.1f * float(k), k == 26 ? 0.25f : 0.0f);
+    }
+    const std::string out = scratch_dir("window_uv_out");
+    RunResult ok = run_keybake({"bake", in, "-o", out + "/ok/f_%04d.ply", "--frames", "0:2"});
+    EXPECT_EQ(ok.code, 2) << ok.err;
+    EXPECT_NE(ok.err.find("strip_26.ply"), std::string::npos) << ok.err;
+    EXPECT_NE(ok.err.find("texture coordinates of vertex 120"), std::string::npos) << ok.err;
+    EXPECT_EQ(file_count(out + "/ok"), 0u);
+    // The same poses with pose 26's UVs restored bake.
+    write(in + "/strip_26.ply", 2.6f, 0.0f);
+    RunResult good = run_keybake({"bake", in, "-o", out + "/good/f_%04d.ply", "--frames", "0:2"});
+    EXPECT_EQ(good.code, 0) << good.err;
+    EXPECT_EQ(file_count(out + "/good"), 2u);
+}
+
+}  // namespace
+}  // namespace kb::test

@@ -1,0 +1,178 @@
+#include "core/key_window.h"
+
+#include <gtest/gtest.h>
+
+#include <mutex>
+#include <random>
+#include <set>
+
+#include "core/bake.h"
+#include "core/error.h"
+#include "core/thread_pool.h"
+
+namespace kb {
+namespace {
+
+PoseSet random_poses(size_t keys, size_t vertices, bool colors, unsigned seed = 11) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+    PoseSet set;
+    for (size_t k = 0; k < keys; ++k) {
+        Mesh m;
+        for (size_t i = 0; i < 3 * vertices; ++i) m.positions.push_back(d(rng));
+        if (colors)
+            for (size_t i = 0; i < 4 * vertices; ++i) m.colors.push_back(0.5f + 0.5f * d(rng));
+        m.face_offsets = {0, 3};
+        m.face_indices = {0, 1, 2};
+        add_pose(set, std::move(m), "pose" + std::to_string(k));
+    }
+    return set;
+}
+
+// Every frame as the sink receives it, and which keyframes the source was asked for.
+struct Frames : FrameSink {
+    size_t m;
+    explicit Frames(size_t vertices) : m(vertices) {}
+    std::vector<int64_t> index;
+    std::vector<std::vector<float>> positions, colors;
+    void write_frame(const Frame& f) override {
+        index.push_back(f.index);
+        positions.emplace_back(f.positions, f.positions + 3 * m);
+        if (f.colors) colors.emplace_back(f.colors, f.colors + 4 * m);
+    }
+};
+
+// A memory source that records the keyframes read.
+class CountingSource final : public KeySource {
+public:
+    explicit CountingSource(const PoseSet& held) : held_(held) {}
+    void read(size_t k, std::span<float> p, std::span<float> c) const override {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            reads.push_back(k);
+        }
+        read_keyframe(held_, k, p, c);
+    }
+    mutable std::vector<size_t> reads;
+
+private:
+    const PoseSet& held_;
+    mutable std::mutex mutex_;
+};
+
+PoseSet counted(const PoseSet& held, std::shared_ptr<CountingSource>& source) {
+    PoseSet set = stream_from_memory(held);
+    source = std::make_shared<CountingSource>(held);
+    set.source = source;
+    return set;
+}
+
+// A streamed set bakes exactly the frames a held one does, for every scheme, over a
+// sequence far longer than any window, and holds no more than the scheme's support plus
+// the keyframe read ahead.
+TEST(KeyWindow, StreamedBakeEqualsHeldForEverySchemeAndStaysWithinTheWindow) {
+    const size_t p = 23, m = 50;
+    PoseSet held = random_poses(p, m, true);
+    ThreadPool pool(2);
+    Timeline tl = make_timeline(p, 0, {}, 30);
+    for (Scheme scheme : all_schemes()) {
+        std::shared_ptr<CountingSource> source;
+        PoseSet streamed = counted(held, source);
+        ASSERT_TRUE(streamed.streamed());
+        ASSERT_EQ(streamed.keyframe_count(), p);
+        ASSERT_TRUE(streamed.blends_colors());
+        auto a = make_cpu_backend(held, pool);
+        auto b = make_cpu_backend(streamed, pool);
+        Frames want(m), got(m);
+        FrameRange all{0, tl.frame_count()};
+        bake(BakeContext{held, tl, scheme, all}, *a, want);
+        BakeTimings t = bake(BakeContext{streamed, tl, scheme, all}, *b, got);
+        const std::string name = scheme_name(scheme);
+        ASSERT_EQ(got.index, want.index) << name;
+        EXPECT_EQ(got.positions, want.positions) << name;
+        EXPECT_EQ(got.colors, want.colors) << name;
+        // Each keyframe but pose 0 (held by the set) read exactly once.
+        std::multiset<size_t> reads(source->reads.begin(), source->reads.end());
+        EXPECT_EQ(reads.size(), p - 1) << name;
+        for (size_t k = 1; k < p; ++k) EXPECT_EQ(reads.count(k), 1u) << name << " key " << k;
+        EXPECT_EQ(t.keys_read, p - 1) << name;
+        EXPECT_LE(t.keys_peak, scheme_support(scheme, p) + 1) << name;
+        EXPECT_GE(t.keys_peak, scheme_support(scheme, p)) << name;
+    }
+}
+
+// A slice reads only the keyframes its frames use.
+TEST(KeyWindow, ASliceReadsOnlyTheKeyframesItsFramesUse) {
+    const size_t p = 41, m = 10;
+    PoseSet held = random_poses(p, m, false);
+    ThreadPool pool(1);
+    Timeline tl = make_timeline(p, 0, {}, 30);
+    std::shared_ptr<CountingSource> source;
+    PoseSet streamed = counted(held, source);
+    auto backend = make_cpu_backend(streamed, pool);
+    // bezier2 segments are (K_2j, K_2j+1, K_2j+2): a slice inside segment j uses those three.
+    const int64_t first = tl.frame_count() / 2, last = first + 3;
+    Frames got(m);
+    bake(BakeContext{streamed, tl, Scheme::bezier2, {first, last}}, *backend, got);
+    std::set<size_t> used;
+    for (int64_t f = first; f < last; ++f)
+        for (const KeyWeight& kw : scheme_weights(Scheme::bezier2, tl.key_times, tl.frame_time(f)))
+            used.insert(kw.key);
+    used.erase(0);
+    std::set<size_t> reads(source->reads.begin(), source->reads.end());
+    EXPECT_EQ(reads, used);
+    EXPECT_LE(reads.size(), 4u);
+    EXPECT_EQ(source->reads.size(), reads.size()) << "a keyframe read twice";
+}
+
+// The window's own bookkeeping: a frame may only use keyframes it has entered, a key is
+// dropped after its last frame, and the one read ahead is the next by first use.
+TEST(KeyWindow, DropsAfterTheLastUseAndReadsTheNextAhead) {
+    PoseSet held = random_poses(6, 4, false);
+    std::shared_ptr<CountingSource> source;
+    PoseSet streamed = counted(held, source);
+    ThreadPool pool(1);
+    auto backend = make_cpu_backend(streamed, pool);
+    // Frames 0-1 use keys 0,1; frames 2-3 use 1,2; frame 4 uses 5.
+    std::vector<KeyUse> uses(6);
+    uses[0] = {0, 1}, uses[1] = {0, 3}, uses[2] = {2, 3}, uses[5] = {4, 4};
+    KeyWindow w(streamed, *backend, uses);
+    w.enter(0, {{0, 0.5}, {1, 0.5}});
+    EXPECT_EQ(w.positions(1)[0], held.positions[1][0]);
+    w.enter(1, {{0, 0.5}, {1, 0.5}});
+    w.enter(2, {{1, 0.5}, {2, 0.5}});
+    EXPECT_THROW(w.positions(0), std::logic_error) << "pose 0 dropped after frame 1";
+    EXPECT_EQ(w.positions(2)[5], held.positions[2][5]);
+    w.enter(4, {{5, 1.0}});
+    EXPECT_EQ(w.positions(5)[1], held.positions[5][1]);
+    EXPECT_THROW(w.positions(1), std::logic_error);
+    EXPECT_EQ(w.resident(), 1u);
+    std::vector<size_t> want = {1, 2, 5};
+    EXPECT_EQ(source->reads, want) << "keys 3 and 4 are never used, so never read";
+    EXPECT_LE(w.peak(), 3u);
+}
+
+// A read that fails (a pose file that changed) is the bake's error, not a crash.
+TEST(KeyWindow, AReadErrorIsTheBakesError) {
+    struct Failing final : KeySource {
+        void read(size_t k, std::span<float>, std::span<float>) const override {
+            throw InputError("pose" + std::to_string(k) + ": vertex count 3 vs 4");
+        }
+    };
+    PoseSet held = random_poses(5, 4, false);
+    PoseSet streamed = stream_from_memory(held);
+    streamed.source = std::make_shared<Failing>();
+    ThreadPool pool(1);
+    auto backend = make_cpu_backend(streamed, pool);
+    Frames got(4);
+    Timeline tl = make_timeline(5, 0, {}, 30);
+    try {
+        bake(BakeContext{streamed, tl, Scheme::linear, {0, tl.frame_count()}}, *backend, got);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("vertex count"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace kb
