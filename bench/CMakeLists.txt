@@ -3,7 +3,7 @@
 file(GLOB KB_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(keybake_bench STATIC ${KB_BENCH_SOURCES})
 kb_library(keybake_bench)
-target_link_libraries(keybake_bench PUBLIC keybake_io keybake_figure)
+target_link_libraries(keybake_bench PUBLIC keybake_io keybake_figure PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET keybake_cuda)
   target_link_libraries(keybake_bench PRIVATE keybake_cuda)
 endif()

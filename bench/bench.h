@@ -37,6 +37,11 @@ void bench_cuda(const BenchOptions& options, std::vector<BenchRow>& rows);
 // in the same directory; glTF bake seconds for 11 poses x 200k vertices, parse included.
 void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows);
 
+// The keyframe window: a 10-frame slice's time and peak RSS at 100 keyframes against 10, and
+// the peak RSS of 1000 keyframes baked whole against the window's bound. Each bake runs as a
+// child `keybake bake` (this binary).
+void bench_window(const BenchOptions& options, std::vector<BenchRow>& rows);
+
 // Render frames/s at 1280x720 for ~40k and ~400k triangles, PNG included, against a bare
 // OSMesa draw-and-read loop of the same triangles, and PNG encoding alone (through the
 // renderer plugin); one row saying why not when the renderer is missing.

@@ -1,5 +1,6 @@
 // keybake bench: measures this machine and prints keybake's figures next to its limits.
 #include <unistd.h>
+#include <algorithm>
 
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,7 @@ struct BenchSettings {
     bool json = false;
     int threads = 0;
     std::string dir;
+    std::vector<std::string> only;  // --only: groups of rows
 };
 
 // Three significant digits without an exponent: 1190, 36.6, 0.255.
@@ -36,10 +38,14 @@ int run_bench(const BenchSettings& s) {
                                 .string()
                           : s.dir + "/keybake-bench-" + std::to_string(getpid());
     std::vector<BenchRow> rows;
-    bench_blend(pool, o, rows);
-    bench_cuda(o, rows);
-    bench_files(pool, o, rows);
-    bench_render(pool, o, rows);
+    auto wanted = [&s](const char* group) {
+        return s.only.empty() || std::find(s.only.begin(), s.only.end(), group) != s.only.end();
+    };
+    if (wanted("blend")) bench_blend(pool, o, rows);
+    if (wanted("cuda")) bench_cuda(o, rows);
+    if (wanted("files")) bench_files(pool, o, rows);
+    if (wanted("window")) bench_window(o, rows);
+    if (wanted("render")) bench_render(pool, o, rows);
     std::filesystem::remove_all(o.dir);
 
     if (s.json) {
@@ -90,6 +96,9 @@ Command add_bench_command(CLI::App& app) {
     cmd->add_flag("--json", s->json, "Print the results as one JSON object");
     cmd->add_option("--threads", s->threads, "CPU threads (default: every core)");
     cmd->add_option("--dir", s->dir, "Directory for the disk benchmarks (default: $TMPDIR)");
+    cmd->add_option("--only", s->only, "Only these groups of rows (default: all)")
+        ->check(CLI::IsMember({"blend", "cuda", "files", "window", "render"}))
+        ->delimiter(',');
     return {cmd, [s, cmd] {
                 if (given_flags(*cmd).count("--threads"))
                     check_range("--threads", s->threads, 1, kMaxThreads);

@@ -2,6 +2,8 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 #include "core/error.h"
 #ifdef KEYBAKE_HAS_CUDA
@@ -39,6 +41,17 @@ void print_dry_run_outputs(const std::vector<std::string>& outputs) {
                                       : "",
                 outputs.size() > 1 ? outputs.back().c_str() : "");
     std::printf("dry run: nothing was written\n");
+}
+
+double peak_memory_mib() {
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return 0;
+    char line[256];
+    double kib = 0;
+    while (std::fgets(line, sizeof line, f))
+        if (std::strncmp(line, "VmHWM:", 6) == 0) kib = std::strtod(line + 6, nullptr);
+    std::fclose(f);
+    return kib / 1024;
 }
 
 void print_dry_run_window(const PoseSet& poses, Scheme scheme) {

@@ -71,6 +71,11 @@ void install_stop_handlers();
 
 void print_warning(bool quiet, const std::string& text);
 
+// This process's peak resident memory so far, MiB (VmHWM of /proc/self/status: since exec,
+// unlike getrusage, which counts the parent's pages a forked child started with); 0 where
+// unknown. --json reports it as "peak_memory_mib".
+double peak_memory_mib();
+
 // The long names ("--threads") of the options given on `cmd`'s command line.
 GivenFlags given_flags(const CLI::App& cmd);
 

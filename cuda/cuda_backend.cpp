@@ -62,6 +62,7 @@ struct CudaBackend::Impl {
     cudaStream_t copy_stream = nullptr;
     std::vector<cudaEvent_t> uploaded;                // per keyframe in the ring
     std::vector<float*> free_positions, free_colors;  // ring buffers holding no keyframe
+    size_t on_device = 0;                             // keyframes in the ring now
     float* out_positions = nullptr;                   // device, the blended frame
     float* out_colors = nullptr;
     cudaStream_t streams[2] = {nullptr, nullptr};
@@ -389,6 +390,7 @@ void CudaBackend::key_entered(size_t k) {
     }
     check(cudaEventCreateWithFlags(&d.uploaded[k], cudaEventDisableTiming), "cudaEventCreate");
     check(cudaEventRecord(d.uploaded[k], d.copy_stream), "cudaEventRecord");
+    d.transfers.ring_peak = std::max<uint64_t>(d.transfers.ring_peak, ++d.on_device);
 }
 
 void CudaBackend::key_left(size_t k) {
@@ -399,6 +401,7 @@ void CudaBackend::key_left(size_t k) {
     check(cudaEventSynchronize(d.uploaded[k]), "uploading a keyframe");
     cudaEventDestroy(d.uploaded[k]);
     d.uploaded[k] = nullptr;
+    --d.on_device;
     d.free_positions.push_back(std::exchange(d.positions[k], nullptr));
     if (d.blend_colors) d.free_colors.push_back(std::exchange(d.colors[k], nullptr));
 }

@@ -45,7 +45,8 @@ struct CudaOptions {
 // What crossed the bus, for tests and the benchmark (keyframes go down once:
 // docs/cuda.md#data-movement).
 struct CudaTransfers {
-    uint64_t keyframe_bytes = 0;    // host -> device, keyframe arrays (in the constructor)
+    uint64_t keyframe_bytes = 0;    // host -> device, keyframe arrays (in the constructor, or
+                                    // for a streamed set as each enters the window)
     uint64_t keyframe_copies = 0;   // number of those copies
     uint64_t frame_bytes_down = 0;  // host -> device per blend: weights (kernel parameters
                                     // or, past 4 keys, a weight + pointer array)
@@ -53,6 +54,7 @@ struct CudaTransfers {
     uint64_t frames = 0;            // blend calls
     uint64_t direct_frames = 0;     // of those, copied straight into pinned caller buffers
     uint64_t topology_bytes = 0;    // host -> device, triangles and vertex lists (once)
+    uint64_t ring_peak = 0;         // a streamed set: most keyframes on the device at once
 };
 
 // Thrown when the poses (or the triangles for normals) do not fit in device memory.

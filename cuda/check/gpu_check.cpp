@@ -233,6 +233,58 @@ void agreement(Results& r, int threads) {
     }
 }
 
+// ---- GPU: the keyframe ring (a streamed set through the bake loop) ----
+
+// Compares each frame the bake loop hands it with the CPU's blend of a held set.
+class CompareSink final : public FrameSink {
+public:
+    CompareSink(const PoseSet& held, Backend& cpu) : held_(held), cpu_(cpu) {
+        cp_.resize(3 * held.vertex_count());
+        cc_.resize(4 * held.vertex_count());
+    }
+    void write_frame(const Frame& f) override {
+        cpu_.blend(f.weights, cp_.data(), cc_.data());
+        diff.add(std::vector<float>(f.positions, f.positions + cp_.size()), cp_);
+        if (held_.blends_colors())
+            diff.add(std::vector<float>(f.colors, f.colors + cc_.size()), cc_);
+        frames += 1;
+    }
+    Difference diff;
+    size_t frames = 0;
+
+private:
+    const PoseSet& held_;
+    Backend& cpu_;
+    std::vector<float> cp_, cc_;
+};
+
+void ring(Results& r, int threads) {
+    std::printf("\nring: a streamed set of 61 keyframes, every scheme, GPU ring vs CPU\n");
+    ThreadPool pool(threads);
+    PoseSet held = figure_poses(61, 200000);
+    PoseSet streamed = stream_from_memory(held);
+    const size_t p = held.keyframe_count();
+    Timeline timeline = make_timeline(p, 0, {}, 30);
+    auto cpu = make_cpu_backend(held, pool);
+    for (Scheme scheme : all_schemes()) {
+        CudaBackend gpu(streamed);
+        CompareSink sink(held, *cpu);
+        BakeTimings t =
+            bake(BakeContext{streamed, timeline, scheme, {0, timeline.frame_count()}}, gpu, sink);
+        CudaTransfers tr = gpu.transfers();
+        const size_t support = scheme_support(scheme, p);
+        const bool once = tr.keyframe_copies == 2 * p && t.keys_read == p - 1;
+        const bool flat = tr.ring_peak <= support + 1;
+        r.check(std::string("ring ") + scheme_name(scheme),
+                sink.diff.differing == 0 && once && flat && sink.frames > 0,
+                fmt("%.0f frames, %.0f floats differ; ring held at most %.0f keyframes ",
+                    double(sink.frames), double(sink.diff.differing), double(tr.ring_peak)) +
+                    fmt("(support %.0f + 1); %.0f uploads for %.0f keyframes", double(support),
+                        double(tr.keyframe_copies), double(p)),
+                "\"ring_peak\":" + fmt("%.0f", double(tr.ring_peak)));
+    }
+}
+
 // ---- GPU: limits and the per-frame breakdown ----
 
 void per_frame(Results& r, const std::vector<size_t>& sizes, int runs) {
@@ -424,6 +476,7 @@ int run(int argc, char** argv) {
 #ifdef KEYBAKE_HAS_CUDA
     if (no_gpu.empty()) {
         agreement(r, threads);
+        ring(r, threads);
         per_frame(r, sizes, runs);
         end_to_end(r, out, threads);
     }

@@ -91,9 +91,11 @@ TEST(KeyframeWindow, ASliceReadsOnlyItsKeyframesAndEqualsTheWholeRun) {
     }
 }
 
-// Peak memory of a slice does not follow the keyframe count: 60 keyframes within 15 % of 10.
+// Peak memory of a slice does not follow the keyframe count: 60 keyframes within 15 % of 10
+// (keybake's own peak, --json peak_memory_mib: the test process's pages, which a forked child
+// starts with, are not counted).
 TEST(KeyframeWindow, ASlicesPeakMemoryIsFlatInTheKeyframeCount) {
-    long rss[2] = {0, 0};
+    double rss[2] = {0, 0};
     int keys[2] = {10, 60};
     for (int i = 0; i < 2; ++i) {
         const std::string in = figure_dir("window_rss_" + std::to_string(keys[i]), keys[i], 40000);
@@ -101,12 +103,13 @@ TEST(KeyframeWindow, ASlicesPeakMemoryIsFlatInTheKeyframeCount) {
         RunResult r = run_keybake(
             {"bake", in, "-o", out + "/f_%04d.ply", "--frames", "0:10", "--json", "-q"});
         ASSERT_EQ(r.code, 0) << r.err;
-        rss[i] = r.max_rss_kib;
+        rss[i] = nlohmann::json::parse(r.out)["peak_memory_mib"].get<double>();
+        ASSERT_GT(rss[i], 1.0);
         fs::remove_all(in);
     }
     // Held, the 60 keyframes of 40k vertices alone would add 60 * 40k * 12 bytes = 28 MB.
     EXPECT_LE(double(rss[1]), 1.15 * double(rss[0]))
-        << "10 keyframes: " << rss[0] << " KiB, 60: " << rss[1] << " KiB";
+        << "10 keyframes: " << rss[0] << " MiB, 60: " << rss[1] << " MiB";
 }
 
 // Pose 37 of 40 with one face changed: exit 2 naming it before any frame is written, for a

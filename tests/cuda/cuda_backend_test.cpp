@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <random>
 
+#include "core/bake.h"
 #include "core/thread_pool.h"
 #include "core/timeline.h"
 #include "samples/figure/figure.h"
@@ -234,6 +235,46 @@ TEST(CudaBackendGpu, KeyframesAreUploadedOnce) {
     // At most 11 keys x (2 pointers + 1 weight), or two parameter blocks, per frame.
     EXPECT_LE(after.frame_bytes_down, after.frames * 256);
     EXPECT_EQ(after.frame_bytes_up, after.frames * m * (3 + 4) * sizeof(float));
+}
+
+// A streamed set (the keyframe window): the ring holds only the window's keyframes, each
+// uploaded once as it enters, and every frame of a sequence far longer than the window
+// agrees with the CPU's from a held set, for every scheme.
+TEST(CudaBackendGpu, TheRingOfAStreamedSetAgreesOverASequenceLongerThanTheWindow) {
+    KB_NEED_GPU();
+    struct Frames : FrameSink {
+        std::vector<std::vector<float>> positions, colors;
+        size_t m = 0;
+        void write_frame(const Frame& f) override {
+            positions.emplace_back(f.positions, f.positions + 3 * m);
+            colors.emplace_back(f.colors, f.colors + 4 * m);
+        }
+    };
+    PoseSet held = figure_poses(31, 20000);
+    PoseSet streamed = stream_from_memory(held);
+    ThreadPool pool(4);
+    Timeline timeline = make_timeline(held.keyframe_count(), 0, {}, 30);
+    for (Scheme scheme : all_schemes()) {
+        auto cpu = make_cpu_backend(held, pool);
+        CudaBackend gpu(streamed);
+        Frames want, got;
+        want.m = got.m = held.vertex_count();
+        FrameRange all{0, timeline.frame_count()};
+        bake(BakeContext{held, timeline, scheme, all}, *cpu, want);
+        BakeTimings t = bake(BakeContext{streamed, timeline, scheme, all}, gpu, got);
+        ASSERT_EQ(got.positions.size(), want.positions.size());
+        for (size_t f = 0; f < want.positions.size(); ++f) {
+            std::string what = std::string(scheme_name(scheme)) + " frame " + std::to_string(f);
+            expect_agree(got.positions[f], want.positions[f], what + " positions");
+            expect_agree(got.colors[f], want.colors[f], what + " colours");
+            if (HasFailure()) return;
+        }
+        CudaTransfers tr = gpu.transfers();
+        EXPECT_EQ(tr.keyframe_copies, 2 * held.keyframe_count()) << "each key once, and colours";
+        EXPECT_LE(tr.ring_peak, scheme_support(scheme, held.keyframe_count()) + 1)
+            << scheme_name(scheme);
+        EXPECT_EQ(t.keys_read, held.keyframe_count() - 1);
+    }
 }
 
 TEST(CudaBackendGpu, PosesThatDoNotFitThrowCudaMemoryError) {
