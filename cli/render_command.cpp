@@ -230,6 +230,7 @@ nlohmann::json run_render(const RenderFlags& s, PoseSet* given_poses, const RunH
                         {"outputs", report.outputs},
                         {"warnings", warnings},
                         {"label", s.label},
+                        {"peak_memory_mib", peak_memory_mib()},
                         {"seconds",
                          {{"read", read_seconds},
                           {"bounds", report.bounds_seconds},

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/backend.h"
 #include "core/blend.h"
@@ -32,6 +33,8 @@ public:
 
 private:
     void blend_arrays(bool colors, const std::vector<KeyWeight>& weights, float* out) {
+        if (poses_.streamed() && !window_)
+            throw std::logic_error("CpuBackend: a streamed pose set blends through a KeyWindow");
         keys_.clear();
         w_.clear();
         for (const KeyWeight& kw : weights) {

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -65,9 +66,13 @@ struct PoseSet {
     bool blends_colors() const { return source ? streamed_colors_blend : colors.size() > 1; }
     bool has_uvs() const { return !uvs.empty(); }
     bool has_materials() const { return !materials.empty(); }
-    // The colours keyframe k is drawn with (a held set): its own when colours blend, else
-    // pose 0's, or null when the poses have none.
+    // The colours keyframe k is drawn with: its own when colours blend, else pose 0's, or
+    // null when the poses have none. A held set's only (or pose 0's): a streamed set holds
+    // no other keyframe (read_keyframe reads it).
     const float* key_colors(size_t k) const {
+        if (source && k != 0 && blends_colors())
+            throw std::logic_error("key_colors: keyframe " + std::to_string(k) +
+                                   " of a streamed pose set is not held");
         return blends_colors() ? colors[k].data() : has_colors() ? colors[0].data() : nullptr;
     }
     // The colours of a blended frame: `blended` (#V by 4) when colours blend, else pose 0's,

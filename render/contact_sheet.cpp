@@ -26,9 +26,18 @@ Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh&
     const size_t m = poses.vertex_count();
     ContactSheetLayout layout = contact_sheet_layout(p, s);
 
+    // Keyframe k's positions and colours: in place in a held set, read one at a time from a
+    // streamed one (twice: for the framing, then to draw).
+    std::vector<float> positions(poses.streamed() ? poses.position_floats() : 0),
+        colors(poses.streamed() ? poses.color_floats() : 0);
+    auto key = [&](int k) -> std::pair<const float*, const float*> {
+        if (!poses.streamed()) return {poses.positions[k].data(), poses.key_colors(size_t(k))};
+        read_keyframe(poses, size_t(k), positions, colors);
+        return {positions.data(), poses.frame_colors(colors.data())};
+    };
     Bounds all;
     bool first = true;
-    for (int k = 0; k < p; ++k) grow_bounds(all, mesh_bounds(poses.positions[k].data(), m), first);
+    for (int k = 0; k < p; ++k) grow_bounds(all, mesh_bounds(key(k).first, m), first);
     Framing framing = frame_bounds(all, view, double(s.cell_width) / s.cell_height, false);
     Camera camera = camera_for(framing, view, 0);
 
@@ -49,8 +58,8 @@ Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh&
     MeshRenderer renderer(gl, mesh, s.cell_width, s.cell_height, s.samples);
     Image cell;
     for (int k = 0; k < p; ++k) {
-        renderer.render(poses.positions[k].data(), poses.key_colors(size_t(k)), camera, style,
-                        cell);
+        auto [key_positions, key_colors] = key(k);
+        renderer.render(key_positions, key_colors, camera, style, cell);
         int x0 = layout.cell_x(k, s.cell_width), y0 = layout.cell_y(k, s.cell_height);
         for (int y = 0; y < s.cell_height; ++y)
             std::memcpy(sheet.at(x0, y0 + y), cell.at(0, y), size_t(s.cell_width) * 4);

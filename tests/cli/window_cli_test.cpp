@@ -230,3 +230,34 @@ TEST(KeyframeWindow, ALatePoseWithOtherTextureCoordinatesIsExitTwo) {
 
 }  // namespace
 }  // namespace kb::test
+
+namespace kb::test {
+namespace {
+
+// A later pose that is pose 0's file cut short, or with a face index out of range, is read
+// whole after its bytes differ: exit 2 naming it, nothing written.
+TEST(KeyframeWindow, ALatePoseCutShortOrWithABadIndexIsExitTwo) {
+    const std::string in = figure_dir("window_hostile", 8, 600);
+    const std::string first = read_file(pose_path(in, 0));
+    const size_t header = first.find("end_header\n") + 11;
+    const std::string out = scratch_dir("window_hostile_out");
+    struct Case {
+        const char* what;
+        std::string bytes;
+    };
+    std::string bad_index = first;
+    // The last face's last index (uint32, little-endian) set past the vertex count.
+    const uint32_t huge = 0x7fffffff;
+    std::memcpy(bad_index.data() + bad_index.size() - 4, &huge, 4);
+    for (const Case& c : {Case{"cut short", first.substr(0, header + (first.size() - header) / 2)},
+                          Case{"bad index", bad_index}}) {
+        write_file(pose_path(in, 6), c.bytes);
+        RunResult r = run_keybake({"bake", in, "-o", out + "/f_%04d.ply", "--frames", "0:2"});
+        EXPECT_EQ(r.code, 2) << c.what << ": " << r.err;
+        EXPECT_NE(r.err.find(pose_path(in, 6)), std::string::npos) << c.what << ": " << r.err;
+        EXPECT_EQ(file_count(out), 0u) << c.what;
+    }
+}
+
+}  // namespace
+}  // namespace kb::test

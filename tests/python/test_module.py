@@ -211,9 +211,12 @@ def test_write_gives_the_cli_bytes_and_summary(pose_dir, tmp_path, name, options
     assert py_files == cli_files and py_files
     for rel in py_files:
         assert (py_dir / rel).read_bytes() == (cli_dir / rel).read_bytes(), rel
-    # The same summary, but for the timings (and the output folder in paths and messages).
-    summary.pop("seconds")
-    expected.pop("seconds")
+    # The same summary, but for the timings and memory (and the output folder in paths and
+    # messages); Poses hold every keyframe, so no keyframe window streamed them.
+    for s in (summary, expected):
+        s.pop("seconds")
+        s.pop("peak_memory_mib")
+        s["keyframe_window"] = s["keyframe_window"]["support"]
     assert json.loads(json.dumps(summary).replace(str(py_dir), str(cli_dir))) == expected
     # Paths instead of Poses: the same again.
     again = tmp_path / "again"

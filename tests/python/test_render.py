@@ -36,7 +36,7 @@ def test_render_gives_the_cli_bytes_and_summary(pose_dir, tmp_path, name, option
     for rel in py_files:
         assert (py_dir / rel).read_bytes() == (cli_dir / rel).read_bytes(), rel
     assert summary["frames"] == expected["frames"]
-    for key in ("seconds",):
+    for key in ("seconds", "peak_memory_mib"):
         summary.pop(key, None)
         expected.pop(key, None)
     assert json.loads(json.dumps(summary).replace(str(py_dir), str(cli_dir))) == expected
