@@ -69,6 +69,7 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
     device.quiet = s.quiet;
     std::vector<std::string> notes;
     plan.sink.notes = &notes;
+    plan.sink.pool = &pool;  // glTF reads its keyframes on it
     std::unique_ptr<FrameSink> sink;
     // One run per output at a time (exit 1 naming the holder). A frame pattern locks only
     // the frames --frames selects, so the slices of a farm split run side by side.
@@ -86,11 +87,10 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
     if (!given_poses) {
         std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
         if (plan.format->companion) own.push_back(plan.format->companion(s.output));
-        // Outputs made of blended frames read the keyframes as the window needs them
-        // (core/key_window.h); glTF, which writes every keyframe, reads them all.
-        const bool stream = !sink || sink->needs_positions();
-        read = (stream ? load_poses_streamed : load_poses)(input_paths(s.inputs, s.ext, own), pool,
-                                                           warnings);
+        // Streamed: outputs made of blended frames read the keyframes as the window needs
+        // them (core/key_window.h); glTF reads each once as it writes its morph target
+        // (twice with --compress), a batch on the pool at a time.
+        read = load_poses_streamed(input_paths(s.inputs, s.ext, own), pool, warnings);
     }
     PoseSet& poses = given_poses ? *given_poses : read;
     choose_texture(poses, s.texture, s.no_texture, warnings);

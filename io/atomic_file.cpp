@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -87,6 +88,42 @@ void AtomicFile::write(const void* data, size_t size) {
         return;
     }
     write_all(static_cast<const char*>(data), size);  // large writes skip the buffer
+}
+
+void AtomicFile::append(AtomicFile& source, size_t size) {
+    source.flush();
+    flush();
+    off_t from = 0;
+    while (size > 0) {
+        ssize_t n = copy_file_range(source.fd_, &from, fd_, nullptr, size, 0);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0 && (errno == EXDEV || errno == ENOSYS || errno == EINVAL || errno == EOPNOTSUPP ||
+                      errno == EPERM)) {
+            return copy_buffered(source, size_t(from), size);  // kernel or filesystem without it
+        }
+        if (n < 0) fail("write failed");
+        if (n == 0) {
+            errno = EIO;  // the source is shorter than its caller wrote
+            fail("short copy");
+        }
+        size -= size_t(n);
+    }
+}
+
+void AtomicFile::copy_buffered(AtomicFile& source, size_t offset, size_t size) {
+    std::string block(std::min(size, kBufferSize), '\0');
+    while (size > 0) {
+        ssize_t n = pread(source.fd_, block.data(), std::min(size, block.size()), off_t(offset));
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) source.fail("read failed");
+        if (n == 0) {
+            errno = EIO;
+            fail("short copy");
+        }
+        write_all(block.data(), size_t(n));
+        offset += size_t(n);
+        size -= size_t(n);
+    }
 }
 
 void AtomicFile::commit() {

@@ -28,12 +28,19 @@ public:
     void start_writeback();
     // Flushes, fsyncs, renames into place. Throws OutputError.
     void commit();
+    // Appends the first `size` bytes written to `source` (flushed first), copied by the
+    // kernel (copy_file_range) where it can, else through a buffer. A file never committed
+    // is a scratch file this way: the glTF writer streams a .glb's binary chunk to one,
+    // then copies it behind the JSON, which it can only write once the chunk is known.
+    // Throws OutputError.
+    void append(AtomicFile& source, size_t size);
 
     const std::string& path() const { return path_; }
     const std::string& temp_path() const { return temp_; }
 
 private:
     void write_all(const char* data, size_t size);
+    void copy_buffered(AtomicFile& source, size_t offset, size_t size);
     [[noreturn]] void fail(const char* what);
 
     std::string path_, temp_;

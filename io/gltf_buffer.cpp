@@ -12,13 +12,14 @@ void ViewOut::write(const void* data, size_t size) {
     written += size;
 }
 
-int Buffers::add_view(size_t length, int target, int stride, std::function<void(ViewOut&)> write) {
+int Buffers::add_view(size_t length, int target, int stride,
+                      const std::function<void(ViewOut&)>& write) {
     View v;
     v.offset = length_;
     v.length = length;
     v.target = target;
     v.stride = stride;
-    v.write = std::move(write);
+    put(v.offset, length, write);
     length_ = align4(length_ + length);
     views_.push_back(std::move(v));
     return int(views_.size() - 1);
@@ -32,11 +33,13 @@ int Buffers::add_meshopt_view(MeshoptView encoded, int target, int stride) {
     v.target = target;
     v.stride = stride;
     fallback_length_ = align4(fallback_length_ + v.length);
-    auto shared = std::make_shared<const MeshoptView>(std::move(encoded));
     v.meshopt_offset = length_;
-    length_ = align4(length_ + shared->data.size());
-    v.write = [shared](ViewOut& out) { out.write(shared->data.data(), shared->data.size()); };
-    v.meshopt = std::move(shared);
+    v.meshopt_length = encoded.data.size();
+    put(v.meshopt_offset, v.meshopt_length,
+        [&encoded](ViewOut& out) { out.write(encoded.data.data(), encoded.data.size()); });
+    length_ = align4(length_ + v.meshopt_length);
+    encoded.data = {};  // on disk now; the document needs only the rest
+    v.meshopt = std::make_shared<const MeshoptView>(std::move(encoded));
     views_.push_back(std::move(v));
     return int(views_.size() - 1);
 }
@@ -46,20 +49,24 @@ int Buffers::add_accessor(Accessor a) {
     return int(accessors_.size() - 1);
 }
 
-void Buffers::write(AtomicFile& file) const {
-    static const char zeros[4] = {0, 0, 0, 0};
-    size_t at = 0;
-    for (const View& v : views_) {
-        file.write(zeros, v.stored_offset() - at);
-        ViewOut out{file};
-        v.write(out);
-        if (out.written != v.stored_length())
-            throw std::logic_error("glTF writer: view planned as " +
-                                   std::to_string(v.stored_length()) + " bytes wrote " +
-                                   std::to_string(out.written));
-        at = v.stored_offset() + v.stored_length();
-    }
-    file.write(zeros, length_ - at);
+namespace {
+const char kZeros[4] = {0, 0, 0, 0};
+}
+
+void Buffers::put(size_t offset, size_t length, const std::function<void(ViewOut&)>& write) {
+    if (!file_) throw std::logic_error("glTF writer: a buffer view added before stream_to()");
+    file_->write(kZeros, offset - written_);
+    ViewOut out{*file_};
+    write(out);
+    if (out.written != length)
+        throw std::logic_error("glTF writer: view planned as " + std::to_string(length) +
+                               " bytes wrote " + std::to_string(out.written));
+    written_ = offset + length;
+}
+
+void Buffers::finish() {
+    if (file_) file_->write(kZeros, length_ - written_);
+    written_ = length_;
 }
 
 }  // namespace kb::gltf

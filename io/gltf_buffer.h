@@ -1,8 +1,9 @@
 #pragma once
 // Buffer stage of the glTF writer: the buffer views and accessors of a document, where each
 // view's bytes sit (buffer 0: the .glb's BIN chunk or the .bin; buffer 1: the fallback that
-// EXT_meshopt_compression decodes into, which has no data), and streaming buffer 0 to a file.
-// What goes in the views is io/gltf_layout's business.
+// EXT_meshopt_compression decodes into, which has no data), and buffer 0 streamed to a file
+// as the views are added, so that a morph target's bytes are on disk (not held) once its
+// pose has been read. What goes in the views is io/gltf_layout's business.
 #include <bit>
 #include <cstddef>
 #include <functional>
@@ -43,12 +44,12 @@ struct View {
     size_t offset = 0, length = 0;  // in its buffer
     int buffer = 0;                 // 1: the meshopt fallback buffer, which has no data
     int target = 0, stride = 0;
-    std::function<void(ViewOut&)> write;  // writes the view's bytes of buffer 0
-    // Set: the view's data is this encoding, at meshopt_offset in buffer 0.
+    // Set: the view's data is this encoding (mode, filter, count, stride; its bytes already
+    // written, so `data` is empty), meshopt_length bytes at meshopt_offset in buffer 0.
     std::shared_ptr<const MeshoptView> meshopt;
-    size_t meshopt_offset = 0;
+    size_t meshopt_offset = 0, meshopt_length = 0;
     size_t stored_offset() const { return meshopt ? meshopt_offset : offset; }
-    size_t stored_length() const { return meshopt ? meshopt->data.size() : length; }
+    size_t stored_length() const { return meshopt ? meshopt_length : length; }
 };
 
 struct SparsePart {
@@ -68,12 +69,16 @@ struct Accessor {
 };
 
 // The views in the order they are added, each placed after the previous one of its buffer
-// (4-byte aligned); nothing is written until write().
+// (4-byte aligned), and buffer 0's bytes written to the file given to stream_to() as each
+// view is added: zeros up to its offset, then the view. Only the plan is kept.
 class Buffers {
 public:
-    // A view of buffer 0 of `length` bytes, which `write` produces when the buffer is written.
-    int add_view(size_t length, int target, int stride, std::function<void(ViewOut&)> write);
-    // A view of the fallback buffer whose data is `encoded`, stored in buffer 0.
+    // Where buffer 0 goes; set before the first view is added.
+    void stream_to(AtomicFile& file) { file_ = &file; }
+    // A view of buffer 0 of `length` bytes, which `write` produces now. Throws
+    // std::logic_error when it writes other than `length` bytes, or without stream_to().
+    int add_view(size_t length, int target, int stride, const std::function<void(ViewOut&)>& write);
+    // A view of the fallback buffer whose data is `encoded`, stored (now) in buffer 0.
     int add_meshopt_view(MeshoptView encoded, int target, int stride);
     int add_accessor(Accessor a);
 
@@ -82,11 +87,15 @@ public:
     size_t length() const { return length_; }                    // buffer 0
     size_t fallback_length() const { return fallback_length_; }  // buffer 1, --compress only
 
-    // Writes buffer 0: every view's bytes at its offset, zeros between. Throws
-    // std::logic_error when a view writes other than its planned length.
-    void write(AtomicFile& file) const;
+    // Buffer 0's last view is added: writes the zeros that pad it to length().
+    void finish();
 
 private:
+    // Zeros up to `offset`, then `write`'s `length` bytes.
+    void put(size_t offset, size_t length, const std::function<void(ViewOut&)>& write);
+
+    AtomicFile* file_ = nullptr;
+    size_t written_ = 0;  // bytes of buffer 0 in file_
     std::vector<View> views_;
     std::vector<Accessor> accessors_;
     size_t length_ = 0;

@@ -240,7 +240,7 @@ private:
             const MeshoptView& e = *v.meshopt;
             j_.key("extensions").begin_object().key(kMeshopt).begin_object();
             j_.field("buffer", 0).field("byteOffset", uint64_t(v.meshopt_offset));
-            j_.field("byteLength", uint64_t(e.data.size()));
+            j_.field("byteLength", uint64_t(v.meshopt_length));
             j_.field("byteStride", uint64_t(e.stride)).field("count", uint64_t(e.count));
             j_.field("mode", meshopt_mode_name(e.mode));
             if (e.filter != MeshoptFilter::none) j_.field("filter", meshopt_filter_name(e.filter));

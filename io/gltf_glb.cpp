@@ -18,7 +18,7 @@ constexpr size_t kHeaderSize = 12, kChunkHeaderSize = 8;
 
 }  // namespace
 
-void write_glb(const std::string& path, std::string json, const Buffers& buffers) {
+void write_glb(const std::string& path, std::string json, const Buffers& buffers, AtomicFile& bin) {
     while (json.size() % 4) json += ' ';
     const size_t total =
         kHeaderSize + kChunkHeaderSize + json.size() + kChunkHeaderSize + buffers.length();
@@ -30,9 +30,9 @@ void write_glb(const std::string& path, std::string json, const Buffers& buffers
                                 kJsonChunk};
     file.write(header, sizeof header);
     file.write(json);
-    const uint32_t bin[2] = {uint32_t(buffers.length()), kBinChunk};
-    file.write(bin, sizeof bin);
-    buffers.write(file);
+    const uint32_t chunk[2] = {uint32_t(buffers.length()), kBinChunk};
+    file.write(chunk, sizeof chunk);
+    file.append(bin, buffers.length());
     file.commit();
 }
 

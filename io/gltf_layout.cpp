@@ -91,21 +91,24 @@ Vec3Extent extent_of(const Vec3Source& s, size_t m) {
     return e;
 }
 
-// The box of every keyframe's stored positions.
-PositionGrid grid_of(const PoseSet& poses, bool z_up) {
-    const size_t m = poses.vertex_count();
+// A box of stored positions, grown one keyframe at a time.
+struct Box {
     float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (const auto& key : poses.positions)
+    void add(std::span<const float> key, size_t m, bool z_up) {
         for (size_t v = 0; v < m; ++v) {
             float x[3];
             store(&key[3 * v], x, z_up);
             for (int c = 0; c < 3; ++c)
                 lo[c] = std::min(lo[c], x[c]), hi[c] = std::max(hi[c], x[c]);
         }
-    return position_grid(lo, hi);
-}
+    }
+    void add(const Box& b) {
+        for (int c = 0; c < 3; ++c)
+            lo[c] = std::min(lo[c], b.lo[c]), hi[c] = std::max(hi[c], b.hi[c]);
+    }
+};
 
-// The views' bytes, written (in blocks) when Buffers::write runs.
+// The views' bytes, written (in blocks) as each view is added.
 
 void write_triangles(ViewOut& out, const std::vector<uint32_t>& triangles, int type) {
     size_t i = 0;
@@ -175,8 +178,10 @@ std::vector<float> spline_outputs(const CubicSplineKeys& keys, size_t targets) {
 
 class Planner {
 public:
-    Planner(LayoutInput input, const GltfOptions& options)
-        : in_(std::move(input)), options_(options) {}
+    Planner(LayoutInput input, const GltfOptions& options, AtomicFile& buffer)
+        : in_(std::move(input)), options_(options) {
+        out_.buffers.stream_to(buffer);
+    }
 
     Layout plan() && {
         if (options_.compress)
@@ -201,19 +206,38 @@ private:
     }
     Buffers& buffers() { return out_.buffers; }
 
+    // Dense or sparse morph targets, each decided as its keyframe is read: the reading
+    // threads find a target's boxes and moving vertices, this thread writes it.
     void plan_mesh() {
         const PoseSet& poses = in_.poses;
-        const auto& normals = in_.normals;
-        out_.position = add_vec3({poses.positions[0].data(), nullptr, options_.z_up}, true);
-        out_.normal = add_vec3({normals[0].data(), nullptr, options_.z_up}, false);
+        const float* base = poses.positions[0].data();
+        const float* normals = in_.normals.data();
+        const bool z_up = options_.z_up;
+        out_.position = add_vec3({base, nullptr, z_up}, true);
+        out_.normal = add_vec3({normals, nullptr, z_up}, false);
         out_.color = poses.has_colors() ? add_colors() : -1;
         out_.uv = poses.has_uvs() ? add_uvs() : -1;
-        for (size_t k = 1; k < poses.keyframe_count(); ++k) {
-            int p = add_vec3({poses.positions[k].data(), poses.positions[0].data(), options_.z_up},
-                             true);
-            int n = add_vec3({normals[k].data(), normals[0].data(), options_.z_up}, false);
-            out_.targets.push_back({p, n});
-        }
+        const size_t m = vertex_count();
+        struct Extents {
+            Vec3Extent position, normal;
+        };
+        std::vector<Extents> extents(in_.keyframes.slots());
+        auto position_of = [&](const Keyframe& key) {
+            return Vec3Source{key.positions.data(), base, z_up};
+        };
+        auto normal_of = [&](const Keyframe& key) {
+            return Vec3Source{key.normals.data(), normals, z_up};
+        };
+        in_.keyframes.run(
+            true,
+            [&](const Keyframe& key, size_t slot) {
+                extents[slot] = {extent_of(position_of(key), m), extent_of(normal_of(key), m)};
+            },
+            [&](const Keyframe& key, size_t slot) {
+                int p = add_vec3(position_of(key), extents[slot].position, true);
+                int n = add_vec3(normal_of(key), extents[slot].normal, false);
+                out_.targets.push_back({p, n});
+            });
         if (in_.material_triangles)
             for (const std::vector<uint32_t>& t : *in_.material_triangles)
                 out_.material_indices.push_back(t.empty() ? -1 : add_triangle_indices(t));
@@ -221,29 +245,55 @@ private:
             out_.indices = add_triangle_indices(in_.triangles);
     }
 
-    // --compress: the mesh quantized (KHR_mesh_quantization) and meshopt-encoded
-    // (EXT_meshopt_compression), never sparse; see io/gltf_compress.h.
-    void plan_compressed_mesh() {
-        const PoseSet& poses = in_.poses;
-        const auto& normals = in_.normals;
+    // The grid over every keyframe's box: a first pass over the keyframes, which keeps
+    // only the box (--compress must know the grid before it encodes anything).
+    PositionGrid grid_of_keyframes() {
         const size_t m = vertex_count();
         const bool z_up = options_.z_up;
-        out_.grid = grid_of(poses, z_up);
+        Box box;
+        box.add(in_.poses.positions[0], m, z_up);
+        std::vector<Box> boxes(in_.keyframes.slots());
+        in_.keyframes.run(
+            false,
+            [&](const Keyframe& key, size_t slot) {
+                boxes[slot] = Box();
+                boxes[slot].add(key.positions, m, z_up);
+            },
+            [&](const Keyframe&, size_t slot) { box.add(boxes[slot]); });
+        return position_grid(box.lo, box.hi);
+    }
+
+    // --compress: the mesh quantized (KHR_mesh_quantization) and meshopt-encoded
+    // (EXT_meshopt_compression), never sparse; see io/gltf_compress.h. The reading threads
+    // encode the targets, this thread writes them in order.
+    void plan_compressed_mesh() {
+        const PoseSet& poses = in_.poses;
+        const size_t m = vertex_count();
+        const bool z_up = options_.z_up;
+        out_.grid = grid_of_keyframes();
         const MeshCompressor mesh(*out_.grid, stored(poses.positions[0], m, z_up).data(),
-                                  stored(normals[0], m, z_up).data(), m);
+                                  stored(in_.normals, m, z_up).data(), m);
         out_.position = add_compressed(mesh.positions(), kArrayBuffer);
         out_.normal = add_compressed(mesh.normals(), kArrayBuffer);
         out_.color = poses.has_colors()
                          ? add_compressed(MeshCompressor::colors(poses.colors[0]), kArrayBuffer)
                          : -1;
         out_.uv = poses.has_uvs() ? add_uvs() : -1;
-        for (size_t k = 1; k < poses.keyframe_count(); ++k) {
-            int p = add_compressed(mesh.position_deltas(stored(poses.positions[k], m, z_up).data()),
-                                   kArrayBuffer);
-            int n = add_compressed(mesh.normal_deltas(stored(normals[k], m, z_up).data()),
-                                   kArrayBuffer);
-            out_.targets.push_back({p, n});
-        }
+        struct Encoded {
+            CompressedAccessor position, normal;
+        };
+        std::vector<Encoded> encoded(in_.keyframes.slots());
+        in_.keyframes.run(
+            true,
+            [&](const Keyframe& key, size_t slot) {
+                encoded[slot] = {mesh.position_deltas(stored(key.positions, m, z_up).data()),
+                                 mesh.normal_deltas(stored(key.normals, m, z_up).data())};
+            },
+            [&](const Keyframe&, size_t slot) {
+                int p = add_compressed(std::move(encoded[slot].position), kArrayBuffer);
+                int n = add_compressed(std::move(encoded[slot].normal), kArrayBuffer);
+                out_.targets.push_back({p, n});
+            });
         auto indices = [this](const std::vector<uint32_t>& t) {
             return add_compressed(MeshCompressor::triangles(t), kElementArrayBuffer);
         };
@@ -285,9 +335,13 @@ private:
 
     // A vec3 float attribute of every vertex: dense, or for a morph target (s.b set) sparse
     // over the vertices whose stored delta is not exactly zero, as the options say.
-    int add_vec3(Vec3Source s, bool bounds) {
+    int add_vec3(const Vec3Source& s, bool bounds) {
+        return add_vec3(s, extent_of(s, vertex_count()), bounds);
+    }
+
+    // The same, `e` being extent_of(s).
+    int add_vec3(const Vec3Source& s, const Vec3Extent& e, bool bounds) {
         const size_t m = vertex_count();
-        const Vec3Extent e = extent_of(s, m);
         Accessor a;
         a.count = m;
         a.type = "VEC3";
@@ -432,8 +486,8 @@ private:
 
 }  // namespace
 
-Layout plan_layout(LayoutInput input, const GltfOptions& options) {
-    return Planner(std::move(input), options).plan();
+Layout plan_layout(LayoutInput input, const GltfOptions& options, AtomicFile& buffer) {
+    return Planner(std::move(input), options, buffer).plan();
 }
 
 }  // namespace kb::gltf

@@ -1,10 +1,14 @@
 #pragma once
 // Layout stage of the glTF writer: plans every accessor and buffer view of the document from
-// the poses and the collected weights (nothing is written yet). Owns the data decisions:
-// dense or sparse morph targets, index and colour component types, the --compress mesh
-// (io/gltf_compress) and the animation's keys (sampled LINEAR or exact CUBICSPLINE).
+// the poses and the collected weights, buffer 0 going to its file as it is planned
+// (io/gltf_buffer). Owns the data decisions: dense or sparse morph targets, index and colour
+// component types, the --compress mesh (io/gltf_compress) and the animation's keys (sampled
+// LINEAR or exact CUBICSPLINE). The morph targets come from passes over the keyframes
+// (KeyframePass), so that a plan holds a few keyframes at a time, never all of them.
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,13 +21,35 @@
 
 namespace kb::gltf {
 
-// What the layout is planned from. The planned views read the poses, triangles and normals
-// when the buffer is written, so these must outlive the Layout.
+// Keyframe k >= 1 as a pass over the morph targets sees it, in the poses' axes: #V by 3
+// positions and (unless the pass asked for none) #V by 3 vertex normals.
+struct Keyframe {
+    size_t k = 0;
+    std::span<const float> positions, normals;
+};
+
+// Passes over keyframes 1 ... p-1, which the writer reads as each pass goes.
+class KeyframePass {
+public:
+    virtual ~KeyframePass() = default;
+    // The keyframes a pass holds at once; `slot` below is below this.
+    virtual size_t slots() const = 0;
+    // Reads keyframes 1 ... p-1 in batches of up to slots(): prepare(keyframe, slot) for each
+    // keyframe of a batch, on the reading threads (in parallel, one slot each), then
+    // use(keyframe, slot) for each on the calling thread in keyframe order, then the next
+    // batch. Throws what the reading throws (InputError: a pose that no longer reads, a
+    // non-finite coordinate), or what prepare and use throw.
+    using Step = std::function<void(const Keyframe&, size_t slot)>;
+    virtual void run(bool normals, const Step& prepare, const Step& use) = 0;
+};
+
+// What the layout is planned from.
 struct LayoutInput {
-    const std::string& path;  // the output, for messages
-    const PoseSet& poses;
-    const std::vector<uint32_t>& triangles;          // of pose 0's faces
-    const std::vector<std::vector<float>>& normals;  // per keyframe, in the poses' axes
+    const std::string& path;                 // the output, for messages
+    const PoseSet& poses;                    // pose 0's positions and colours, the static parts
+    const std::vector<uint32_t>& triangles;  // of pose 0's faces
+    const std::vector<float>& normals;       // pose 0's, in the poses' axes
+    KeyframePass& keyframes;                 // the morph targets' poses
     const std::optional<WeightPolynomials>& curves;  // set: exact CUBICSPLINE keys
     const std::vector<double>& times;                // baked frame times
     std::vector<float> weights;                      // w_1 ... w_p-1 per frame (sampled)
@@ -60,7 +86,9 @@ struct Layout {
     const char* interpolation = "LINEAR";
 };
 
-// Throws InputError when two key times are the same in float32.
-Layout plan_layout(LayoutInput input, const GltfOptions& options);
+// Plans the layout, writing buffer 0 (but for the zeros padding its end: Buffers::finish) to
+// `buffer`. Throws InputError when two key times are the same in float32, or from the
+// keyframe passes.
+Layout plan_layout(LayoutInput input, const GltfOptions& options, AtomicFile& buffer);
 
 }  // namespace kb::gltf

@@ -1,9 +1,12 @@
 // The glTF sink: checks the poses in begin(), collects each frame's weights, and in finish()
 // drives the write stages, as gltfpack separates them:
 //   io/gltf_layout    plans the accessors and buffer views (dense or sparse, --compress)
-//   io/gltf_buffer    places the views in the buffers and streams buffer 0
+//   io/gltf_buffer    places the views in the buffers and streams buffer 0 to a file
 //   io/gltf_document  the JSON of the plan (io/gltf_json writes it)
 //   io/gltf_glb       the .glb container; a .gltf is written here, with its .bin beside it
+// The keyframes are read here (PoseReader), a batch at a time on the pool, as the layout's
+// passes over them go: a bake holds pose 0 and one keyframe per reading thread, whether the
+// pose set is held or streamed (docs/gltf.md#memory).
 #include "io/gltf_writer.h"
 
 #include <algorithm>
@@ -17,6 +20,7 @@
 #include "core/error.h"
 #include "core/normals.h"
 #include "core/scheme_curves.h"
+#include "core/thread_pool.h"
 #include "core/triangulate.h"
 #include "io/atomic_file.h"
 #include "io/gltf_document.h"
@@ -44,10 +48,85 @@ namespace {
 
 constexpr size_t kManyTargets = 64;  // engines commonly stop around here
 
+// Keyframes 1 ... p-1 for the layout's passes: a batch of one keyframe per thread of the pool
+// read at once (parsing the pose files is most of a bake), each checked for non-finite
+// coordinates and, when asked, given its vertex normals on its thread. A held set's
+// keyframes are used where they are; a streamed set's are read into the batch's slots.
+class PoseReader final : public gltf::KeyframePass {
+public:
+    PoseReader(const PoseSet& poses, const std::vector<uint32_t>& triangles, ThreadPool* pool)
+        : poses_(poses), triangles_(triangles), pool_(pool) {}
+
+    size_t slots() const override { return pool_ ? size_t(pool_->thread_count()) : 1; }
+
+    void run(bool normals, const Step& prepare, const Step& use) override {
+        const size_t p = poses_.keyframe_count();
+        std::vector<Slot> slots(std::min(this->slots(), std::max<size_t>(p, 2) - 1));
+        for (size_t first = 1; first < p; first += slots.size()) {
+            const size_t count = std::min(slots.size(), p - first);
+            auto read_one = [&](size_t i) {
+                read(first + i, normals, slots[i]);
+                prepare(slots[i].key, i);
+            };
+            if (pool_ && count > 1)
+                pool_->run(count, read_one);
+            else
+                for (size_t i = 0; i < count; ++i) read_one(i);
+            for (size_t i = 0; i < count; ++i) {
+                colors_differ_ = colors_differ_ || slots[i].colors_differ;
+                use(slots[i].key, i);
+            }
+        }
+    }
+
+    // Whether a keyframe read so far has colours other than pose 0's.
+    bool colors_differ() const { return colors_differ_; }
+
+private:
+    struct Slot {
+        std::vector<float> positions, colors, normals;  // a streamed set's keyframe
+        bool colors_differ = false;
+        gltf::Keyframe key;
+    };
+
+    void read(size_t k, bool normals, Slot& slot) const {
+        const PoseSet& poses = poses_;
+        const size_t m = poses.vertex_count();
+        std::span<const float> positions, colors;
+        if (poses.streamed()) {
+            slot.positions.resize(poses.position_floats());
+            slot.colors.resize(poses.color_floats());
+            read_keyframe(poses, k, slot.positions, slot.colors);
+            positions = slot.positions;
+            colors = slot.colors;
+        } else {
+            positions = poses.positions[k];
+            if (poses.blends_colors()) colors = poses.colors[k];
+        }
+        for (size_t i = 0; i < 3 * m; ++i)
+            if (!std::isfinite(positions[i]))
+                throw InputError(gltf_pose_name(poses, k) + ": vertex " + std::to_string(i / 3) +
+                                 " has a non-finite coordinate");
+        slot.colors_differ = poses.blends_colors() && !std::ranges::equal(colors, poses.colors[0]);
+        slot.key = {k, positions, {}};
+        if (!normals) return;
+        slot.normals.resize(3 * m);
+        vertex_normals(positions.data(), m, triangles_.data(), triangles_.size() / 3,
+                       slot.normals.data());
+        slot.key.normals = slot.normals;
+    }
+
+    const PoseSet& poses_;
+    const std::vector<uint32_t>& triangles_;
+    ThreadPool* pool_;
+    bool colors_differ_ = false;
+};
+
 class GltfWriter final : public FrameSink {
 public:
-    GltfWriter(std::string path, const GltfOptions& options, std::vector<std::string>* notes)
-        : path_(std::move(path)), options_(options), notes_(notes) {}
+    GltfWriter(std::string path, const GltfOptions& options, std::vector<std::string>* notes,
+               ThreadPool* pool)
+        : path_(std::move(path)), options_(options), notes_(notes), pool_(pool) {}
 
     bool needs_positions() const override { return false; }
 
@@ -83,10 +162,19 @@ public:
         std::vector<const std::string*> embedded;
         if (options_.binary)
             for (const TextureFile& t : textures) embedded.push_back(&t.bytes);
+        // Buffer 0 is written as it is planned: to the .bin itself (a .gltf), or to a
+        // scratch file beside the .glb that becomes its BIN chunk once the JSON before it is
+        // known. Neither is final until the whole is written.
+        AtomicFile bin(options_.binary ? path_ + ".bin" : gltf_buffer_path(path_));
+        PoseReader keyframes(*poses_, triangles_, pool_);
         gltf::Layout layout = gltf::plan_layout(
-            {path_, *poses_, triangles_, normals_, curves_, times_, std::move(weights_),
+            {path_, *poses_, triangles_, normals_, keyframes, curves_, times_, std::move(weights_),
              std::move(embedded), poses_->has_materials() ? &material_triangles_ : nullptr},
-            options_);
+            options_, bin);
+        layout.buffers.finish();
+        if (keyframes.colors_differ())
+            note(path_ + ": vertex colours change between poses; glTF morph targets do " +
+                 "not carry colour portably, so the file has pose 0's colours");
         layout.material_images = std::move(material_images);
         std::vector<std::string> image_paths;
         if (!options_.binary) layout.images.resize(textures.size());
@@ -102,10 +190,10 @@ public:
         }
         std::string json = gltf_document(layout, *poses_, path_, options_);
         if (options_.binary) {
-            gltf::write_glb(path_, std::move(json), layout.buffers);
+            gltf::write_glb(path_, std::move(json), layout.buffers, bin);
             outputs_ = {path_};
         } else {
-            write_gltf_and_bin(json, layout.buffers, image_paths, textures);
+            write_gltf_and_bin(json, bin, image_paths, textures);
         }
     }
 
@@ -156,20 +244,22 @@ private:
         return images;
     }
 
-    // Faces and finite coordinates, or InputError.
+    // Faces and finite coordinates of the keyframes held (every one of a held set, pose 0 of
+    // a streamed one; PoseReader checks the others as it reads them), or InputError.
     void check_poses() const {
         const PoseSet& poses = *poses_;
         if (poses.face_count() == 0)
             throw InputError(source() + ": glTF output needs faces; the poses are a point cloud");
         const size_t m = poses.vertex_count();
-        for (size_t k = 0; k < poses.keyframe_count(); ++k)
+        for (size_t k = 0; k < poses.positions.size(); ++k)
             for (size_t i = 0; i < 3 * m; ++i)
                 if (!std::isfinite(poses.positions[k][i]))
                     throw InputError(gltf_pose_name(poses, k) + ": vertex " +
                                      std::to_string(i / 3) + " has a non-finite coordinate");
     }
 
-    // Pose 0's faces as triangles and every keyframe's vertex normals.
+    // Pose 0's faces as triangles and its vertex normals (the other keyframes' are found as
+    // they are read).
     void prepare_mesh() {
         const PoseSet& poses = *poses_;
         const size_t m = poses.vertex_count();
@@ -201,9 +291,7 @@ private:
         if (triangles_.empty())
             throw InputError(source() +
                              ": glTF output needs faces; no face has 3 distinct vertices");
-        normals_.clear();
-        for (const auto& key : poses.positions)
-            normals_.push_back(vertex_normals(key.data(), m, triangles_));
+        normals_ = vertex_normals(poses.positions[0].data(), m, triangles_);
     }
 
     // --gltf-curve exact: the scheme's polynomials, when cubic splines can hold them.
@@ -221,7 +309,6 @@ private:
 
     // Notes on what the file cannot carry as asked, or what viewers may not load.
     void note_limits() {
-        const PoseSet& poses = *poses_;
         const size_t targets = target_count();
         // Which readers take a compressed file (docs/gltf.md#compression---compress): a tool
         // without a meshopt decoder refuses it, so say so where the file is written.
@@ -239,22 +326,15 @@ private:
             note(path_ + ": " + std::to_string(targets) +
                  " morph targets; many engines and viewers load at most " +
                  std::to_string(kManyTargets) + " (use fewer keyframes)");
-        for (size_t k = 1; k < poses.colors.size(); ++k)
-            if (!std::ranges::equal(poses.colors[k], poses.colors[0])) {
-                note(path_ + ": vertex colours change between poses; glTF morph targets do " +
-                     "not carry colour portably, so the file has pose 0's colours");
-                break;
-            }
+        // Colours that change between poses: noted in finish(), as the poses are read.
     }
 
     // A .gltf: the JSON, buffer 0 in the .bin beside it and the textures (when there are
     // any) beside it too, each complete or not at all.
-    void write_gltf_and_bin(const std::string& json, const gltf::Buffers& buffers,
+    void write_gltf_and_bin(const std::string& json, AtomicFile& bin,
                             const std::vector<std::string>& image_paths,
                             const std::vector<TextureFile>& images) {
-        const std::string bin_path = gltf_buffer_path(path_);
-        AtomicFile bin(bin_path);
-        buffers.write(bin);
+        const std::string bin_path = bin.path();
         std::vector<std::unique_ptr<AtomicFile>> textures;
         for (size_t i = 0; i < images.size(); ++i) {
             textures.push_back(std::make_unique<AtomicFile>(image_paths[i]));
@@ -273,12 +353,13 @@ private:
     std::string path_;
     GltfOptions options_;
     std::vector<std::string>* notes_;
+    ThreadPool* pool_;  // null: the keyframes are read on the calling thread
 
     const PoseSet* poses_ = nullptr;
     std::vector<double> key_times_;
     std::vector<uint32_t> triangles_;
     std::vector<std::vector<uint32_t>> material_triangles_;  // several materials: each one's
-    std::vector<std::vector<float>> normals_;                // per keyframe, in the poses' axes
+    std::vector<float> normals_;                             // pose 0's, in the poses' axes
     std::optional<WeightPolynomials> curves_;                // set: exact CUBICSPLINE keys
     std::vector<double> times_;                              // baked frame times
     std::vector<float> weights_;                             // w_1 ... w_p-1 per frame (sampled)
@@ -288,8 +369,8 @@ private:
 }  // namespace
 
 std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfOptions& options,
-                                            std::vector<std::string>* notes) {
-    return std::make_unique<GltfWriter>(path, options, notes);
+                                            std::vector<std::string>* notes, ThreadPool* pool) {
+    return std::make_unique<GltfWriter>(path, options, notes, pool);
 }
 
 }  // namespace kb

@@ -12,6 +12,8 @@
 
 namespace kb {
 
+class ThreadPool;
+
 struct GltfOptions {
     bool binary = true;  // one .glb; false: .gltf JSON plus a .bin beside it
     // sampled: LINEAR keys at every baked frame (exact at the frames, any scheme).
@@ -41,8 +43,15 @@ struct GltfOptions {
 // and, on every --compress file, which readers take it (Blender's importer does not).
 // The notes name CLI flags (--gltf-curve, --sparse, --compress, --fps) because GltfOptions
 // mirrors those flags one to one and a note is read next to the command that was typed.
+// finish() reads keyframes 1 ... p-1 (held or streamed, core/pose_set.h) a batch of one per
+// thread of `pool` at a time (null: one at a time), so that it holds a few keyframes, never
+// all of them; with --compress it reads them twice (the box, then the targets). Buffer 0 is
+// streamed to the .bin, or for a .glb to a scratch file beside it, copied into the .glb
+// behind the JSON. A keyframe with a non-finite coordinate is an InputError naming it,
+// thrown before any output is final.
 std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfOptions& options,
-                                            std::vector<std::string>* notes);
+                                            std::vector<std::string>* notes,
+                                            ThreadPool* pool = nullptr);
 
 // The binary buffer written beside a .gltf: "out/anim.gltf" -> "out/anim.bin".
 std::string gltf_buffer_path(const std::string& gltf_path);

@@ -12,13 +12,13 @@ namespace {
 std::unique_ptr<FrameSink> make_glb(const SinkOptions& o) {
     GltfOptions gltf = o.gltf;
     gltf.binary = true;
-    return make_gltf_writer(o.path, gltf, o.notes);
+    return make_gltf_writer(o.path, gltf, o.notes, o.pool);
 }
 
 std::unique_ptr<FrameSink> make_gltf(const SinkOptions& o) {
     GltfOptions gltf = o.gltf;
     gltf.binary = false;
-    return make_gltf_writer(o.path, gltf, o.notes);
+    return make_gltf_writer(o.path, gltf, o.notes, o.pool);
 }
 
 // One file per frame (a pattern), or one frame to one file (o.path, no field).

@@ -29,6 +29,7 @@ struct SinkOptions {
     bool ascii = false;                   // PLY: ASCII instead of binary little-endian
     GltfOptions gltf;
     std::vector<std::string>* notes = nullptr;  // non-fatal problems, one line each
+    ThreadPool* pool = nullptr;                 // glTF: reads the keyframes on it (or null)
 };
 
 struct OutputFormat {
