@@ -34,7 +34,9 @@ void bench_blend(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
 void bench_cuda(const BenchOptions& options, std::vector<BenchRow>& rows);
 
 // Per-frame binary PLY MB/s against a plain sequential write (fdatasync) of the same bytes
-// in the same directory; glTF bake seconds for 11 poses x 200k vertices, parse included.
+// in the same directory; glTF bake seconds for 11 poses x 200k vertices, parse included;
+// a streamed .glb bake of 5 poses x 232k vertices against its I/O floor (reading the inputs,
+// writing and fsyncing as many bytes as the .glb).
 void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows);
 
 // Render frames/s at 1280x720 for ~40k and ~400k triangles, PNG included, against a bare

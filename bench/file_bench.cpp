@@ -69,6 +69,29 @@ double sequential_write_seconds(const std::string& path, size_t bytes) {
     return t;
 }
 
+// Reads every byte of `paths` in 1 MiB reads (the page cache as the bake finds it).
+size_t read_all(const std::vector<std::string>& paths) {
+    std::vector<char> block(size_t(1) << 20);
+    size_t bytes = 0;
+    for (const std::string& path : paths) {
+        int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) throw InputError(path + ": cannot open benchmark file");
+        for (ssize_t n; (n = ::read(fd, block.data(), block.size())) > 0;) bytes += size_t(n);
+        ::close(fd);
+    }
+    return bytes;
+}
+
+// The I/O floor of a bake: reading its inputs' bytes, then writing and fdatasyncing as many
+// bytes as it writes, in the same directory.
+double io_floor_seconds(const std::vector<std::string>& inputs, size_t output_bytes,
+                        const std::string& scratch) {
+    auto start = clock_type::now();
+    read_all(inputs);
+    double t_read = seconds_since(start);
+    return t_read + sequential_write_seconds(scratch, output_bytes);
+}
+
 }  // namespace
 
 void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<BenchRow>& rows) {
@@ -129,11 +152,11 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         }
         auto start = clock_type::now();
         std::vector<std::string> warnings;
-        PoseSet poses = load_poses(paths, pool, warnings);
+        PoseSet poses = load_poses_streamed(paths, pool, warnings);  // as the command reads
         Timeline tl = make_timeline(11, 0, {}, 30);
         auto backend = make_cpu_backend(poses, pool);
         GltfOptions o;
-        auto sink = make_gltf_writer((fs::path(dir) / "anim.glb").string(), o, nullptr);
+        auto sink = make_gltf_writer((fs::path(dir) / "anim.glb").string(), o, nullptr, &pool);
         bake(BakeContext{poses, tl, Scheme::bezier2, {0, tl.frame_count()}}, *backend, *sink);
         double t = seconds_since(start);
         BenchRow row;
@@ -149,6 +172,52 @@ void bench_files(ThreadPool& pool, const BenchOptions& options, std::vector<Benc
         rows.push_back(row);
         for (const auto& p : paths) fs::remove(p);
         fs::remove((fs::path(dir) / "anim.glb").string());
+    }
+
+    // `keybake bake` to a .glb as it runs: 5 binary PLY poses of ~232k vertices read
+    // streamed (pose 0, then a batch per pool thread as the writer goes), the morph targets
+    // written as read, the file fsynced. Its floor: reading the inputs' bytes plus writing
+    // and fsyncing the .glb's bytes; the better of a floor before and one after the bake.
+    {
+        const size_t gw = 482;  // 232,324 vertices
+        std::vector<std::string> paths;
+        for (int k = 0; k < 5; ++k) {
+            paths.push_back(dir + "/wave_" + std::to_string(k) + ".ply");
+            write_blender_ply(paths.back(), wave_grid(gw, k));
+        }
+        const std::string glb = (fs::path(dir) / "stream.glb").string();
+        const std::string seq = (fs::path(dir) / "sequential.bin").string();
+        size_t in_bytes = read_all(paths);  // and warms the page cache as the floor finds it
+        auto start = clock_type::now();
+        std::vector<std::string> warnings;
+        PoseSet poses = load_poses_streamed(paths, pool, warnings);
+        const double t_load = seconds_since(start);  // pose 0 read, the others checked
+        Timeline tl = make_timeline(5, 0, {}, 30);
+        auto backend = make_cpu_backend(poses, pool);
+        auto sink = make_gltf_writer(glb, GltfOptions{}, nullptr, &pool);
+        bake(BakeContext{poses, tl, Scheme::bezier2, {0, tl.frame_count()}}, *backend, *sink);
+        double t_bake = seconds_since(start);
+        const size_t out_bytes = fs::file_size(glb);
+        double t_floor = io_floor_seconds(paths, out_bytes, seq);
+        fs::remove(glb);
+        t_floor = std::min(t_floor, io_floor_seconds(paths, out_bytes, seq));
+        const double mb = double(in_bytes + out_bytes) * 1e-6;
+        BenchRow row;
+        row.name = "glb bake vs I/O floor, 5 x 232k";
+        row.value = mb / t_bake;  // bytes read and written per second, so higher is better
+        row.unit = "MB/s";
+        row.limit = mb / t_floor;
+        row.limit_name = "read + write + fsync";
+        row.target = 0.5;  // the bake within 2x its floor
+        char note[192];
+        std::snprintf(note, sizeof note,
+                      "bake %.3f s (load %.3f s) vs floor %.3f s: %.2fx; %.1f MB in, %.1f MB "
+                      ".glb, %d threads",
+                      t_bake, t_load, t_floor, t_bake / t_floor, double(in_bytes) * 1e-6,
+                      double(out_bytes) * 1e-6, pool.thread_count());
+        row.note = note;
+        rows.push_back(row);
+        for (const auto& p : paths) fs::remove(p);
     }
 }
 
