@@ -164,8 +164,9 @@ public:
             for (const TextureFile& t : textures) embedded.push_back(&t.bytes);
         // Buffer 0 is written as it is planned: to the .bin itself (a .gltf), or to a
         // scratch file beside the .glb that becomes its BIN chunk once the JSON before it is
-        // known. Neither is final until the whole is written.
-        AtomicFile bin(options_.binary ? path_ + ".bin" : gltf_buffer_path(path_));
+        // known (an AtomicFile never committed, named after the .glb so that an error
+        // writing it names the output). Neither is final until the whole is written.
+        AtomicFile bin(options_.binary ? path_ : gltf_buffer_path(path_));
         PoseReader keyframes(*poses_, triangles_, pool_);
         gltf::Layout layout = gltf::plan_layout(
             {path_, *poses_, triangles_, normals_, keyframes, curves_, times_, std::move(weights_),
