@@ -48,6 +48,31 @@ namespace {
 
 constexpr size_t kManyTargets = 64;  // engines commonly stop around here
 
+constexpr size_t kFacesPerRun = 16384;  // fewer: the hand-off costs more than the work
+
+// triangulate() with the faces split into one run per thread of `pool` (null: one run): a
+// face's triangles depend only on it, so the runs' triangles, concatenated in face order,
+// are the triangles of one call. A face with an index out of range goes to one call, for
+// its message.
+std::vector<uint32_t> triangulate_on(ThreadPool* pool, const float* positions, size_t m,
+                                     const std::vector<uint32_t>& offsets,
+                                     const std::vector<uint32_t>& indices) {
+    const size_t faces = offsets.empty() ? 0 : offsets.size() - 1;
+    const size_t runs = pool ? std::min(size_t(pool->thread_count()), faces / kFacesPerRun) : 1;
+    if (runs <= 1 || std::ranges::any_of(indices, [m](uint32_t i) { return i >= m; }))
+        return triangulate(positions, m, offsets, indices);
+    std::vector<std::vector<uint32_t>> parts(runs);
+    pool->run(runs, [&](size_t r) {
+        // The run's offsets as they are: they index the whole `indices`.
+        std::vector<uint32_t> run(offsets.begin() + long(faces * r / runs),
+                                  offsets.begin() + long(faces * (r + 1) / runs) + 1);
+        parts[r] = triangulate(positions, m, run, indices);
+    });
+    std::vector<uint32_t> out = std::move(parts[0]);
+    for (size_t r = 1; r < runs; ++r) out.insert(out.end(), parts[r].begin(), parts[r].end());
+    return out;
+}
+
 // Keyframes 1 ... p-1 for the layout's passes: a batch of one keyframe per thread of the pool
 // read at once (parsing the pose files is most of a bake), each checked for non-finite
 // coordinates and, when asked, given its vertex normals on its thread. A held set's
@@ -281,13 +306,13 @@ private:
                     offsets.push_back(uint32_t(indices.size()));
                 }
                 material_triangles_[mat] =
-                    triangulate(poses.positions[0].data(), m, offsets, indices);
+                    triangulate_on(pool_, poses.positions[0].data(), m, offsets, indices);
                 triangles_.insert(triangles_.end(), material_triangles_[mat].begin(),
                                   material_triangles_[mat].end());
             }
         } else {
-            triangles_ =
-                triangulate(poses.positions[0].data(), m, poses.face_offsets, poses.face_indices);
+            triangles_ = triangulate_on(pool_, poses.positions[0].data(), m, poses.face_offsets,
+                                        poses.face_indices);
         }
         if (triangles_.empty())
             throw InputError(source() +

@@ -129,6 +129,10 @@ TEST(GltfStream, StreamedSetWritesTheHeldSetsBytes) {
         for (int keyframes : {2, 7})  // one target; more targets than a batch of 3
             expect_same_files(wave_poses(keyframes, 24, c.grid), c.gltf,
                               std::string(c.name) + "_" + std::to_string(keyframes));
+    // Enough faces (per material too) that pose 0 is triangulated in runs on the pool: the
+    // same triangles as one run.
+    expect_same_files(wave_poses(3, 260), {}, "big");
+    expect_same_files(wave_poses(3, 260, {false, false, false, true}), {}, "big_materials");
 }
 
 TEST(GltfStream, ChangingColoursAreNotedWhenStreamed) {
