@@ -5,8 +5,8 @@
 //   io/gltf_document  the JSON of the plan (io/gltf_json writes it)
 //   io/gltf_glb       the .glb container; a .gltf is written here, with its .bin beside it
 // The keyframes are read here (PoseReader), a batch at a time on the pool, as the layout's
-// passes over them go: a bake holds pose 0 and one keyframe per reading thread, whether the
-// pose set is held or streamed (docs/gltf.md#memory).
+// passes over them go: besides the pose set, the writer holds pose 0's normals and one
+// keyframe's data per reading thread, never all of them (docs/gltf.md#memory-and-reading).
 #include "io/gltf_writer.h"
 
 #include <algorithm>
