@@ -93,16 +93,19 @@ private:
 
     // Every corner turns left by more than kStraight and the turns add up to one full turn
     // (a pentagram turns left everywhere too, but twice around).
+    // For a quad, left turns everywhere are enough: its four turns, each in (0, pi), add up
+    // to a multiple of 2 pi below 4 pi, so to one full turn.
     bool is_strictly_convex() const {
         size_t n = pts_.size();
         double total = 0;
         for (size_t i = 0; i < n; ++i) {
             P2 a = pts_[(i + n - 1) % n], b = pts_[i], c = pts_[(i + 1) % n];
             if (!(turn(a, b, c) > kStraight)) return false;
+            if (n == 4) continue;
             double ex = b.x - a.x, ey = b.y - a.y, fx = c.x - b.x, fy = c.y - b.y;
             total += std::atan2(ex * fy - ey * fx, ex * fx + ey * fy);
         }
-        return std::fabs(total - 2 * std::numbers::pi) < 1e-6;
+        return n == 4 || std::fabs(total - 2 * std::numbers::pi) < 1e-6;
     }
 
     bool is_ear(size_t a, size_t b, size_t c) const {

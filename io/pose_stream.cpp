@@ -5,9 +5,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -32,6 +35,18 @@ struct Fd {
     Fd& operator=(const Fd&) = delete;
 };
 
+// This thread's read buffer of at least `n` bytes, reused from call to call: a fresh one
+// each time would be zero-filled and page-faulted in again for every file.
+char* scratch(size_t n) {
+    thread_local std::unique_ptr<char[]> buffer;
+    thread_local size_t size = 0;
+    if (n > size) {
+        buffer.reset(new char[n]);
+        size = n;
+    }
+    return buffer.get();
+}
+
 // Reads [offset, offset + n) completely, or returns false.
 bool read_at(int fd, char* to, size_t n, uint64_t offset) {
     while (n > 0) {
@@ -54,6 +69,13 @@ struct PlyLayout {
     // (offset, bytes): static like the faces, compared too.
     uint64_t vertices_at = 0, vertex_stride = 0, vertex_count = 0;
     std::vector<std::pair<uint32_t, uint32_t>> uv_fields;
+    // Every scalar property of the vertex element: name, type, offset in the record.
+    struct Field {
+        std::string name, type;
+        uint32_t offset;
+    };
+    std::vector<Field> vertex_fields;
+    bool little_endian = false;
 };
 
 // The property names the PLY reader takes for texture coordinates (io/ply_reader.cpp).
@@ -110,6 +132,7 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
     bool binary = false, lists = false, counting = true, vertex = false;
     uint64_t offset = end, count = 0, stride = 0;
     std::vector<std::pair<uint32_t, uint32_t>> uvs;  // of the element being described
+    std::vector<PlyLayout::Field> fields;
     auto close_element = [&]() -> bool {  // adds the element just described before "face"
         if (!counting) return !(vertex && !uvs.empty());  // UVs after the faces: read whole
         if (lists) return false;
@@ -117,6 +140,7 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
         if (vertex) {
             layout.vertices_at = offset, layout.vertex_stride = stride;
             layout.vertex_count = count, layout.uv_fields = uvs;
+            layout.vertex_fields = fields;
         }
         offset += count * stride;
         return true;
@@ -131,6 +155,7 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
             std::string f;
             words >> f;
             binary = f == "binary_little_endian" || f == "binary_big_endian";
+            layout.little_endian = f == "binary_little_endian";
         } else if (w == "element") {
             if (in_element && !close_element()) return std::nullopt;
             std::string name, n;
@@ -146,6 +171,7 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
             vertex = name == "vertex";
             count = c, stride = 0, lists = false;
             uvs.clear();
+            fields.clear();
         } else if (w == "property" && in_element) {
             std::string type, name;
             words >> type;
@@ -156,6 +182,7 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
                 if (size == 0 || stride > 65536) return std::nullopt;
                 words >> name;
                 if (is_uv_name(name)) uvs.emplace_back(uint32_t(stride), uint32_t(size));
+                fields.push_back({name, type, uint32_t(stride)});
                 stride += uint64_t(size);
             }
         }
@@ -211,30 +238,135 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
         layout->faces_at != first.layout.faces_at)
         return false;
     constexpr size_t kChunk = size_t(1) << 22;
-    std::string chunk(std::min(kChunk, first.bytes.size()), '\0');
+    char* chunk = scratch(kChunk);
     for (size_t at = 0; at < first.bytes.size(); at += kChunk) {
         const size_t n = std::min(kChunk, first.bytes.size() - at);
-        if (!read_at(file.fd, chunk.data(), n, layout->faces_at + at)) return false;
-        if (std::memcmp(chunk.data(), first.bytes.data() + at, n) != 0) return false;
+        if (!read_at(file.fd, chunk, n, layout->faces_at + at)) return false;
+        if (std::memcmp(chunk, first.bytes.data() + at, n) != 0) return false;
     }
     std::string uvs;
     return uv_bytes(file.fd, *layout, uvs) && uvs == first.uvs;
 }
 
-// Reads keyframe k from its file when the window asks, checked again against pose 0 (it is
-// cheap next to reading, and a file may have been replaced since the check), extended by the
-// vertices split_corner_uvs added.
+// How to take positions (and colours) straight out of the vertex records of a binary PLY
+// laid out as pose 0 is, giving exactly what io/ply_reader.cpp gives: float x y z, colours
+// as uchar (/ 255) or float (clamped to [0, 1]), the first property of each name winning.
+// Unset when pose 0 is not such a file (then every keyframe is read by read_mesh).
+struct VertexDecoder {
+    PlyLayout layout;  // pose 0's
+    uint32_t xyz[3] = {0, 0, 0};
+    int color[4] = {-1, -1, -1, -1};  // offsets, -1: none (alpha: 1)
+    bool color_bytes = false;         // uchar colours, else float
+
+    static std::optional<VertexDecoder> make(const PlyLayout& layout, bool colors) {
+        if (!layout.little_endian || std::endian::native != std::endian::little ||
+            layout.vertex_count == 0)
+            return std::nullopt;
+        VertexDecoder d;
+        d.layout = layout;
+        bool seen_xyz[3] = {}, seen_color[4] = {};
+        const char* xyz_names[3] = {"x", "y", "z"};
+        const char* color_names[4][2] = {{"red", "diffuse_red"},
+                                         {"green", "diffuse_green"},
+                                         {"blue", "diffuse_blue"},
+                                         {"alpha", "diffuse_alpha"}};
+        std::string color_type;
+        for (const PlyLayout::Field& f : layout.vertex_fields) {
+            for (int c = 0; c < 3; ++c)
+                if (f.name == xyz_names[c] && !seen_xyz[c]) {
+                    if (f.type != "float" && f.type != "float32") return std::nullopt;
+                    seen_xyz[c] = true;
+                    d.xyz[c] = f.offset;
+                }
+            for (int c = 0; c < 4; ++c)
+                if ((f.name == color_names[c][0] || f.name == color_names[c][1]) &&
+                    !seen_color[c]) {
+                    seen_color[c] = true;
+                    if (!colors) continue;
+                    if (!color_type.empty() && f.type != color_type) return std::nullopt;
+                    color_type = f.type;
+                    d.color[c] = int(f.offset);
+                }
+        }
+        if (!seen_xyz[0] || !seen_xyz[1] || !seen_xyz[2]) return std::nullopt;
+        if (colors) {
+            if (d.color[0] < 0 || d.color[1] < 0 || d.color[2] < 0) return std::nullopt;
+            if (color_type == "uchar" || color_type == "uint8")
+                d.color_bytes = true;
+            else if (color_type != "float" && color_type != "float32")
+                return std::nullopt;
+        }
+        return d;
+    }
+
+    // Keyframe `path` into positions (3 m) and colours (4 m, or empty), or false when its
+    // header or size is not pose 0's, or a value is not finite (read_mesh then reads it
+    // and says why).
+    bool read(const std::string& path, float* positions, float* colors) const {
+        Fd file(path);
+        std::optional<PlyLayout> l = binary_ply_layout(file.fd);
+        if (!l || l->header != layout.header || l->size != layout.size) return false;
+        const size_t stride = size_t(layout.vertex_stride);
+        const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
+        char* chunk = scratch(per_chunk * stride);
+        for (uint64_t v0 = 0; v0 < layout.vertex_count; v0 += per_chunk) {
+            const size_t n = size_t(std::min<uint64_t>(per_chunk, layout.vertex_count - v0));
+            if (!read_at(file.fd, chunk, n * stride, layout.vertices_at + v0 * stride))
+                return false;
+            for (size_t i = 0; i < n; ++i) {
+                const char* record = chunk + i * stride;
+                float* p = positions + 3 * (v0 + i);
+                for (int c = 0; c < 3; ++c) {
+                    std::memcpy(&p[c], record + xyz[c], 4);
+                    if (!std::isfinite(p[c])) return false;
+                }
+                if (!colors) continue;
+                float* q = colors + 4 * (v0 + i);
+                for (int c = 0; c < 4; ++c) {
+                    if (color[c] < 0) {
+                        q[c] = 1.0f;
+                    } else if (color_bytes) {
+                        q[c] = float(double(uint8_t(record[color[c]])) / 255.0);
+                    } else {
+                        float f;
+                        std::memcpy(&f, record + color[c], 4);
+                        if (!std::isfinite(f)) return false;
+                        q[c] = float(std::fmin(1.0, std::fmax(0.0, double(f))));
+                    }
+                }
+            }
+        }
+        return true;
+    }
+};
+
+// Reads keyframe k from its file when the window asks, extended by the vertices
+// split_corner_uvs added. A binary PLY with pose 0's header and size (checked before the
+// first frame by its face and texture coordinate bytes) has only its vertex records read;
+// any other file is read whole and compared with pose 0 again.
 class FileKeySource final : public KeySource {
 public:
     FileKeySource(std::vector<std::string> paths, Mesh first, size_t vertices,
-                  std::vector<uint32_t> split_sources, bool blend_colors)
+                  std::vector<uint32_t> split_sources, bool blend_colors,
+                  std::optional<VertexDecoder> decoder)
         : paths_(std::move(paths)),
           first_(std::move(first)),
           vertices_(vertices),
           split_sources_(std::move(split_sources)),
-          blend_colors_(blend_colors) {}
+          blend_colors_(blend_colors),
+          decoder_(std::move(decoder)) {}
 
     void read(size_t k, std::span<float> positions, std::span<float> colors) const override {
+        const size_t m = vertices_, added = split_sources_.size();
+        if (positions.size() != 3 * (m + added) ||
+            colors.size() != (blend_colors_ ? 4 * (m + added) : 0))
+            throw std::logic_error("FileKeySource: arrays of another size");
+        if (decoder_ && decoder_->read(paths_.at(k), positions.data(),
+                                       blend_colors_ ? colors.data() : nullptr)) {
+            append_split(positions, 3, m);
+            if (blend_colors_) append_split(colors, 4, m);
+            return;
+        }
         Mesh mesh = read_mesh(paths_.at(k));
         resolve_textures(mesh, paths_[k], false);
         check_same_topology(first_, vertices_, paths_[0], mesh, paths_[k]);
@@ -247,6 +379,13 @@ public:
     }
 
 private:
+    // The split vertices copy their originals (the first m of `to`, n floats each).
+    void append_split(std::span<float> to, size_t n, size_t m) const {
+        float* added = to.data() + n * m;
+        for (uint32_t v : split_sources_)
+            for (size_t c = 0; c < n; ++c) *added++ = to[n * v + c];
+    }
+
     void copy(const std::vector<float>& from, size_t n, std::span<float> to) const {
         if (to.size() != from.size() + n * split_sources_.size())
             throw std::logic_error("FileKeySource: arrays of another size");
@@ -261,6 +400,7 @@ private:
     size_t vertices_;
     std::vector<uint32_t> split_sources_;
     bool blend_colors_;
+    std::optional<VertexDecoder> decoder_;
 };
 
 }  // namespace
@@ -300,6 +440,8 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     });
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
+    std::optional<PlyLayout> first_layout;
+    if (first_faces) first_layout = std::move(first_faces->layout);
     first_faces.reset();
 
     // Colours blend when every pose has them; the warnings load_poses gives otherwise.
@@ -320,8 +462,10 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     set.names = paths;
     set.streamed_keys = p;
     set.streamed_colors_blend = all_colors && p > 1;
+    std::optional<VertexDecoder> decoder;
+    if (first_layout) decoder = VertexDecoder::make(*first_layout, set.streamed_colors_blend);
     set.source = std::make_shared<FileKeySource>(paths, std::move(first), m, set.split_sources,
-                                                 set.streamed_colors_blend);
+                                                 set.streamed_colors_blend, std::move(decoder));
     return set;
 }
 

@@ -1,0 +1,142 @@
+// load_poses_streamed against load_poses: the same keyframes, value for value, whichever way
+// a keyframe is read (a binary PLY's vertex records alone, or read_mesh), and the same
+// checks.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "core/error.h"
+#include "core/thread_pool.h"
+#include "io/inputs.h"
+#include "samples/figure/blender_ply.h"
+#include "samples/figure/figure.h"
+#include "tests/support/fixtures.h"
+
+namespace kb::test {
+namespace {
+
+void expect_same_keyframes(const std::vector<std::string>& paths) {
+    ThreadPool pool(2);
+    std::vector<std::string> w1, w2;
+    PoseSet held = load_poses(paths, pool, w1);
+    PoseSet streamed = load_poses_streamed(paths, pool, w2);
+    ASSERT_TRUE(streamed.streamed());
+    EXPECT_EQ(w1, w2);
+    ASSERT_EQ(streamed.keyframe_count(), held.keyframe_count());
+    ASSERT_EQ(streamed.vertex_count(), held.vertex_count());
+    EXPECT_EQ(streamed.blends_colors(), held.blends_colors());
+    EXPECT_EQ(streamed.face_indices, held.face_indices);
+    EXPECT_EQ(streamed.uvs, held.uvs);
+    EXPECT_EQ(streamed.split_sources, held.split_sources);
+    std::vector<float> p(streamed.position_floats()), c(streamed.color_floats());
+    for (size_t k = 0; k < held.keyframe_count(); ++k) {
+        read_keyframe(streamed, k, p, c);
+        ASSERT_EQ(0, std::memcmp(p.data(), held.positions[k].data(), p.size() * 4)) << k;
+        if (held.blends_colors()) {
+            ASSERT_EQ(0, std::memcmp(c.data(), held.colors[k].data(), c.size() * 4)) << k;
+        }
+    }
+}
+
+std::vector<std::string> figure_files(const std::string& dir, int keys, bool colors) {
+    FigureOptions o;
+    o.keyframes = keys;
+    o.target_vertices = 900;
+    o.colors = colors;
+    std::vector<std::string> paths;
+    std::vector<Mesh> poses = make_figure_poses(o);
+    for (size_t k = 0; k < poses.size(); ++k) {
+        paths.push_back(dir + "/p" + std::to_string(k) + ".ply");
+        write_blender_ply(paths.back(), poses[k]);
+    }
+    return paths;
+}
+
+TEST(PoseStream, BlenderPlyKeyframesEqualTheHeldOnes) {
+    expect_same_keyframes(figure_files(scratch_dir("stream_blender"), 6, true));
+    expect_same_keyframes(figure_files(scratch_dir("stream_blender_nc"), 4, false));
+}
+
+// A pose of another layout among Blender's (test_ply: int indices, uchar RGBA) is read by
+// read_mesh, the others by their vertex records: the same values either way.
+TEST(PoseStream, MixedLayoutsEqualTheHeldOnes) {
+    const std::string dir = scratch_dir("stream_mixed");
+    std::vector<std::string> paths = figure_files(dir, 5, true);
+    ThreadPool pool(1);
+    std::vector<std::string> w;
+    PoseSet held = load_poses(paths, pool, w);
+    Mesh three;
+    three.positions.assign(held.positions[3].begin(), held.positions[3].end());
+    three.colors.assign(held.colors[3].begin(), held.colors[3].end());
+    three.face_offsets = held.face_offsets;
+    three.face_indices = held.face_indices;
+    write_test_ply(paths[3], three);
+    expect_same_keyframes(paths);
+}
+
+// MeshLab's per-corner UVs split vertices; the split copies follow each keyframe.
+TEST(PoseStream, SplitVerticesFollowEveryKeyframe) {
+    const std::string dir = scratch_dir("stream_split");
+    std::vector<std::string> paths;
+    for (int k = 0; k < 4; ++k) {
+        // Two triangles sharing an edge whose corners carry different UVs: vertices 1 and 2
+        // split. Binary little-endian, float xyz, a per-corner texcoord list.
+        std::string body;
+        auto put = [&body](const void* p, size_t n) {
+            body.append(static_cast<const char*>(p), n);
+        };
+        for (int v = 0; v < 4; ++v) {
+            float xyz[3] = {float(v & 1), float(v >> 1), 0.1f * float(k * v)};
+            put(xyz, sizeof xyz);
+        }
+        const int tris[2][3] = {{0, 1, 2}, {2, 1, 3}};
+        for (int t = 0; t < 2; ++t) {
+            unsigned char three = 3, six = 6;
+            put(&three, 1);
+            put(tris[t], sizeof tris[t]);
+            put(&six, 1);
+            float uv[6];
+            for (int i = 0; i < 6; ++i) uv[i] = 0.5f * float(t) + 0.1f * float(i);
+            put(uv, sizeof uv);
+        }
+        std::string header =
+            "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+            "property float y\nproperty float z\nelement face 2\n"
+            "property list uchar int vertex_indices\nproperty list uchar float texcoord\n"
+            "end_header\n";
+        paths.push_back(dir + "/s" + std::to_string(k) + ".ply");
+        write_file(paths.back(), header + body);
+    }
+    expect_same_keyframes(paths);
+}
+
+// Errors are load_poses' errors, for the first differing pose in order.
+TEST(PoseStream, TheFirstDifferingPoseInOrderIsTheError) {
+    const std::string dir = scratch_dir("stream_errors");
+    std::vector<std::string> paths = figure_files(dir, 6, true);
+    ThreadPool pool(2);
+    std::vector<std::string> w;
+    PoseSet held = load_poses(paths, pool, w);
+    Mesh other;
+    other.positions.assign(held.positions[0].begin(), held.positions[0].end());
+    other.positions.resize(other.positions.size() - 3);  // one vertex fewer
+    other.face_offsets = {0, 3};
+    other.face_indices = {0, 1, 2};
+    write_test_ply(paths[4], other);
+    write_test_ply(paths[2], other);
+    auto message = [&](auto load) {
+        try {
+            std::vector<std::string> warnings;
+            load(paths, pool, warnings);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string a = message(load_poses), b = message(load_poses_streamed);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(b.find(paths[2] + ": vertex count"), std::string::npos) << b;
+}
+
+}  // namespace
+}  // namespace kb::test
