@@ -94,6 +94,8 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
         read = load_poses_streamed(input_paths(s.inputs, s.ext, own), pool, warnings);
     }
     PoseSet& poses = given_poses ? *given_poses : read;
+    // Every keyframe read from the files, by the window or by the glTF writer (--json).
+    std::shared_ptr<const CountingKeySource> reads = count_reads(poses);
     choose_texture(poses, s.texture, s.no_texture, warnings);
     if (poses.keyframe_count() < 2)
         throw InputError("at least 2 keyframes are needed to bake, got " +
@@ -206,8 +208,10 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
                         {"keyframe_window",
                          {{"streamed", poses.streamed()},
                           {"support", scheme_support(scheme, poses.keyframe_count())},
-                          {"read", timings.keys_read},
-                          {"held_peak", timings.keys_peak}}},
+                          {"read", reads ? reads->count() : timings.keys_read},
+                          // The window's, when one ran (the glTF writer reads on its own).
+                          {"held_peak", sink->needs_positions() ? nlohmann::json(timings.keys_peak)
+                                                                : nlohmann::json()}}},
                         {"seconds",
                          {{"read", read_seconds},
                           {"blend", timings.blend},

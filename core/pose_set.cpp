@@ -206,6 +206,13 @@ private:
 
 }  // namespace
 
+std::shared_ptr<const CountingKeySource> count_reads(PoseSet& set) {
+    if (!set.source) return nullptr;
+    auto counting = std::make_shared<const CountingKeySource>(set.source);
+    set.source = counting;
+    return counting;
+}
+
 PoseSet stream_from_memory(PoseSet held) {
     PoseSet set = held;  // the static parts, then pose 0 only
     set.positions.truncate(1);

@@ -1,5 +1,6 @@
 #pragma once
 // The keyframes of one bake: every pose's positions (and colours), one shared face list.
+#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -103,6 +104,26 @@ void check_same_topology(const Mesh& first, size_t first_vertices, const std::st
 // into the arrays given: copied from a held set, read from a streamed set's source.
 void read_keyframe(const PoseSet& set, size_t k, std::span<float> positions,
                    std::span<float> colors);
+
+// A streamed set's source, counting the keyframes read through it (from any thread).
+class CountingKeySource final : public KeySource {
+public:
+    explicit CountingKeySource(std::shared_ptr<const KeySource> source)
+        : source_(std::move(source)) {}
+    void read(size_t k, std::span<float> positions, std::span<float> colors) const override {
+        source_->read(k, positions, colors);
+        count_.fetch_add(1, std::memory_order_relaxed);
+    }
+    size_t count() const { return count_.load(); }
+
+private:
+    std::shared_ptr<const KeySource> source_;
+    mutable std::atomic<size_t> count_{0};
+};
+
+// Puts a CountingKeySource in front of a streamed set's source and returns it; null for a
+// held set.
+std::shared_ptr<const CountingKeySource> count_reads(PoseSet& set);
 
 // `held` as a streamed set whose source reads its keyframes from memory (tests, benchmarks):
 // every code path of a streamed bake without files.

@@ -64,6 +64,11 @@ TEST(KeyframeWindow, ASliceReadsOnlyItsKeyframesAndEqualsTheWholeRun) {
     EXPECT_EQ(whole["keyframe_window"]["read"], 39) << "each keyframe but pose 0 read once";
     EXPECT_LE(whole["keyframe_window"]["held_peak"].get<int>(), 4);
     const int64_t total = whole["total_frames"].get<int64_t>();
+    // glTF writes every keyframe: each read once, by the writer.
+    nlohmann::json glb = run_json({"bake", in, "-o", out + "/anim.glb", "--json", "-q"});
+    EXPECT_TRUE(glb["keyframe_window"]["streamed"].get<bool>());
+    EXPECT_EQ(glb["keyframe_window"]["read"], 39);
+    EXPECT_TRUE(glb["keyframe_window"]["held_peak"].is_null());
     for (const char* scheme : {"bezier2", "catmull-rom", "linear"}) {
         const std::string dir = out + "/" + scheme;
         const int64_t a = total / 2, b = a + 5;
