@@ -7,24 +7,13 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "tests/support/fixtures.h"
 
 namespace kb {
 namespace {
 
 PoseSet random_poses(size_t keys, size_t vertices, bool colors, unsigned seed = 7) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> d(-1.0f, 1.0f);
-    PoseSet set;
-    for (size_t k = 0; k < keys; ++k) {
-        Mesh m;
-        for (size_t i = 0; i < 3 * vertices; ++i) m.positions.push_back(d(rng));
-        if (colors)
-            for (size_t i = 0; i < 4 * vertices; ++i) m.colors.push_back(0.5f + 0.5f * d(rng));
-        m.face_offsets = {0, 3};
-        m.face_indices = {0, 1, 2};
-        add_pose(set, std::move(m), "pose" + std::to_string(k));
-    }
-    return set;
+    return test::random_pose_set(keys, vertices, colors, seed);
 }
 
 TEST(BlendRange, MatchesDoubleForEveryKeyCount) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <random>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -236,6 +237,22 @@ std::string write_tetra_poses(const std::string& dir, size_t poses) {
         write_test_ply(dir + "/t" + std::to_string(k) + ".ply", m);
     }
     return dir;
+}
+
+PoseSet random_pose_set(size_t keys, size_t vertices, bool colors, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+    PoseSet set;
+    for (size_t k = 0; k < keys; ++k) {
+        Mesh m;
+        for (size_t i = 0; i < 3 * vertices; ++i) m.positions.push_back(d(rng));
+        if (colors)
+            for (size_t i = 0; i < 4 * vertices; ++i) m.colors.push_back(0.5f + 0.5f * d(rng));
+        m.face_offsets = {0, 3};
+        m.face_indices = {0, 1, 2};
+        add_pose(set, std::move(m), "pose" + std::to_string(k));
+    }
+    return set;
 }
 
 }  // namespace kb::test

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "core/pose_set.h"
 #include "io/output_formats.h"
 
 namespace kb::test {
@@ -38,6 +39,10 @@ bool address_sanitizer_build();
 
 // Runs the built keybake binary with `args` (no shell involved).
 RunResult run_keybake(const std::vector<std::string>& args, const RunOptions& options = {});
+
+// `keys` poses of `vertices` random positions in [-1, 1) (and colours in [0, 1) when asked)
+// sharing one triangle (0, 1, 2), named "pose0", "pose1", ...: for blends and bake loops.
+PoseSet random_pose_set(size_t keys, size_t vertices, bool colors, unsigned seed = 7);
 
 // Writes a mesh as a binary little-endian PLY with float xyz, uchar RGBA colours when
 // present and `list uchar int vertex_indices` faces. Independent of io/'s writers.
