@@ -28,8 +28,10 @@ namespace {
 
 // --dry-run: what a run would read and write, writing nothing; prints it unless `json` (the
 // summary, returned either way). `time`: --time (NaN when not given).
+// `windowed`: the output is made of blended frames (a glTF writes every keyframe instead).
 nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline, FrameRange range,
-                       double time, Scheme scheme, const std::vector<std::string>& outputs) {
+                       double time, Scheme scheme, const std::vector<std::string>& outputs,
+                       bool windowed) {
     nlohmann::json j = {{"dry_run", true},
                         {"keyframes", dry_run_keyframes_json(poses, timeline)},
                         {"frames", range.count()},
@@ -39,7 +41,9 @@ nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline
                         {"fps", timeline.fps},
                         {"scheme", scheme_name(scheme)},
                         {"peak_memory_mib", peak_memory_mib()},
-                        {"keyframe_window", scheme_support(scheme, poses.keyframe_count())},
+                        {"keyframe_window",
+                         windowed ? nlohmann::json(scheme_support(scheme, poses.keyframe_count()))
+                                  : nlohmann::json()},
                         {"vertices", poses.vertex_count()},
                         {"faces", poses.face_count()},
                         {"outputs", outputs}};
@@ -52,7 +56,12 @@ nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline
         std::printf("frames %lld..%lld (%lld of %lld) at %.6g fps, scheme %s\n",
                     (long long)range.first, (long long)range.last - 1, (long long)range.count(),
                     (long long)timeline.frame_count(), timeline.fps, scheme_name(scheme));
-    print_dry_run_window(poses, scheme);
+    if (windowed)
+        print_dry_run_window(poses, scheme);
+    else
+        std::printf(
+            "keyframe window: none (glTF writes every keyframe as a morph target, "
+            "reading them one per thread)\n");
     print_dry_run_outputs(outputs);
     return j;
 }
@@ -112,7 +121,9 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
     double read_seconds = seconds_since(start);
     if (s.dry_run)
         return dry_run(s.json, poses, timeline, range, s.time, scheme,
-                       output_names(*plan.format, s.output, plan.sink.pattern, range));
+                       output_names(*plan.format, s.output, plan.sink.pattern, range),
+                       std::string(plan.format->extension) != ".glb" &&
+                           std::string(plan.format->extension) != ".gltf");
 
     // Frame files already there: kept (--skip-existing), refused (-n), or left from an
     // earlier, longer run past this animation's last frame (reported; --clean removes them).

@@ -69,6 +69,14 @@ TEST(KeyframeWindow, ASliceReadsOnlyItsKeyframesAndEqualsTheWholeRun) {
     EXPECT_TRUE(glb["keyframe_window"]["streamed"].get<bool>());
     EXPECT_EQ(glb["keyframe_window"]["read"], 39);
     EXPECT_TRUE(glb["keyframe_window"]["held_peak"].is_null());
+    // --dry-run says which: the window for blended frames, none for glTF.
+    RunResult dry = run_keybake({"bake", in, "-o", out + "/dry/f_%04d.ply", "--dry-run"});
+    EXPECT_NE(dry.out.find("keyframe window: 3 of 40 keyframes held at once"), std::string::npos)
+        << dry.out;
+    RunResult dry_glb = run_keybake({"bake", in, "-o", out + "/dry.glb", "--dry-run"});
+    EXPECT_NE(dry_glb.out.find("keyframe window: none (glTF"), std::string::npos) << dry_glb.out;
+    nlohmann::json dry_json = run_json({"bake", in, "-o", out + "/dry.glb", "--dry-run", "--json"});
+    EXPECT_TRUE(dry_json["keyframe_window"].is_null());
     for (const char* scheme : {"bezier2", "catmull-rom", "linear"}) {
         const std::string dir = out + "/" + scheme;
         const int64_t a = total / 2, b = a + 5;
