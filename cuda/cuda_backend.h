@@ -1,5 +1,6 @@
 #pragma once
-// The CUDA backend (docs/cuda.md): keyframes uploaded once and resident on device 0, one
+// The CUDA backend (docs/cuda.md): keyframes uploaded once and resident on device 0 (a
+// streamed set's: the bake loop's window, as a ring of device buffers), one
 // blend kernel per frame (one thread per vertex), frames copied back on two streams, straight
 // into the caller's pinned frame buffers (use_frame_buffers) or through pinned staging
 // buffers. No CUDA header is needed to use it.
