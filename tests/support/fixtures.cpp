@@ -10,10 +10,10 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
-#include <random>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
