@@ -45,6 +45,14 @@ public:
         push_back(std::span<const float>(array.begin(), array.size()));
     }
     void push_back(const std::vector<float>& array) { push_back(std::span<const float>(array)); }
+    // The first array of an empty set with no room reserved is taken, not copied.
+    void push_back(std::vector<float>&& array) {
+        if (count_ != 0 || !data_.empty() || data_.capacity() > array.size())
+            return push_back(std::span<const float>(array));
+        length_ = array.size();
+        data_ = std::move(array);
+        count_ = 1;
+    }
     // Room for `count` arrays of `length` floats (the length the next push_back must have).
     void reserve(size_t count, size_t length) {
         if (count_ == 0) length_ = length;

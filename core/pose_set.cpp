@@ -83,8 +83,8 @@ void check_same_topology(const Mesh& first, size_t first_vertices, const std::st
 std::string add_pose(PoseSet& set, Mesh&& mesh, const std::string& name) {
     if (set.positions.empty()) {
         set.names.push_back(name);
-        set.positions.push_back(mesh.positions);
-        if (mesh.has_colors()) set.colors.push_back(mesh.colors);
+        set.positions.push_back(std::move(mesh.positions));
+        if (mesh.has_colors()) set.colors.push_back(std::move(mesh.colors));
         set.uvs = std::move(mesh.uvs);
         set.corner_uvs = std::move(mesh.corner_uvs);
         set.texture = std::move(mesh.texture);

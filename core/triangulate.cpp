@@ -29,6 +29,17 @@ double turn(P2 a, P2 b, P2 c) {
     return cross(a, b, c) / (e1 * e2);
 }
 
+// turn(a, b, c) > kStraight, without the square roots: the cross product against the
+// product of the squared edge lengths (float input projected in double neither overflows nor
+// underflows in these squares).
+bool turns_left(P2 a, P2 b, P2 c) {
+    double cr = cross(a, b, c);
+    if (!(cr > 0)) return false;
+    double e1 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
+    double e2 = (c.x - b.x) * (c.x - b.x) + (c.y - b.y) * (c.y - b.y);
+    return cr * cr > kStraight * kStraight * e1 * e2;
+}
+
 // Inside or on the boundary of the counter-clockwise triangle abc.
 bool in_triangle(P2 a, P2 b, P2 c, P2 p) {
     return cross(a, b, p) >= 0 && cross(b, c, p) >= 0 && cross(c, a, p) >= 0;
@@ -100,7 +111,7 @@ private:
         double total = 0;
         for (size_t i = 0; i < n; ++i) {
             P2 a = pts_[(i + n - 1) % n], b = pts_[i], c = pts_[(i + 1) % n];
-            if (!(turn(a, b, c) > kStraight)) return false;
+            if (!turns_left(a, b, c)) return false;
             if (n == 4) continue;
             double ex = b.x - a.x, ey = b.y - a.y, fx = c.x - b.x, fy = c.y - b.y;
             total += std::atan2(ex * fy - ey * fx, ex * fx + ey * fy);
@@ -109,7 +120,7 @@ private:
     }
 
     bool is_ear(size_t a, size_t b, size_t c) const {
-        if (!(turn(pts_[a], pts_[b], pts_[c]) > kStraight)) return false;
+        if (!turns_left(pts_[a], pts_[b], pts_[c])) return false;
         for (size_t q = next_[c]; q != a; q = next_[q]) {
             P2 p = pts_[q];
             if (same(p, pts_[a]) || same(p, pts_[b]) || same(p, pts_[c])) continue;

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "core/error.h"
 #include "core/normals.h"
@@ -86,7 +87,8 @@ public:
 
     void run(bool normals, const Step& prepare, const Step& use) override {
         const size_t p = poses_.keyframe_count();
-        std::vector<Slot> slots(std::min(this->slots(), std::max<size_t>(p, 2) - 1));
+        std::vector<Slot>& slots = slots_;  // kept from pass to pass, buffers and all
+        slots.resize(std::min(this->slots(), std::max<size_t>(p, 2) - 1));
         for (size_t first = 1; first < p; first += slots.size()) {
             const size_t count = std::min(slots.size(), p - first);
             auto read_one = [&](size_t i) {
@@ -108,8 +110,17 @@ public:
     bool colors_differ() const { return colors_differ_; }
 
 private:
+    // n floats, allocated once and never zero-filled: every float is written before use.
+    struct Floats {
+        std::unique_ptr<float[]> data;
+        size_t size = 0;
+        std::span<float> of(size_t n) {
+            if (n != size) data.reset(new float[n]), size = n;
+            return {data.get(), n};
+        }
+    };
     struct Slot {
-        std::vector<float> positions, colors, normals;  // a streamed set's keyframe
+        Floats positions, colors, normals;  // a streamed set's keyframe
         bool colors_differ = false;
         gltf::Keyframe key;
     };
@@ -119,11 +130,11 @@ private:
         const size_t m = poses.vertex_count();
         std::span<const float> positions, colors;
         if (poses.streamed()) {
-            slot.positions.resize(poses.position_floats());
-            slot.colors.resize(poses.color_floats());
-            read_keyframe(poses, k, slot.positions, slot.colors);
-            positions = slot.positions;
-            colors = slot.colors;
+            std::span<float> to = slot.positions.of(poses.position_floats());
+            std::span<float> colors_to = slot.colors.of(poses.color_floats());
+            read_keyframe(poses, k, to, colors_to);
+            positions = to;
+            colors = colors_to;
         } else {
             positions = poses.positions[k];
             if (poses.blends_colors()) colors = poses.colors[k];
@@ -135,15 +146,15 @@ private:
         slot.colors_differ = poses.blends_colors() && !std::ranges::equal(colors, poses.colors[0]);
         slot.key = {k, positions, {}};
         if (!normals) return;
-        slot.normals.resize(3 * m);
-        vertex_normals(positions.data(), m, triangles_.data(), triangles_.size() / 3,
-                       slot.normals.data());
-        slot.key.normals = slot.normals;
+        std::span<float> n = slot.normals.of(3 * m);
+        vertex_normals(positions.data(), m, triangles_.data(), triangles_.size() / 3, n.data());
+        slot.key.normals = n;
     }
 
     const PoseSet& poses_;
     const std::vector<uint32_t>& triangles_;
     ThreadPool* pool_;
+    std::vector<Slot> slots_;
     bool colors_differ_ = false;
 };
 

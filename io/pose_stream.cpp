@@ -196,8 +196,9 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
 // Pose 0's face section and texture coordinates, what the other poses' are compared with.
 struct FaceBytes {
     PlyLayout layout;
-    std::string bytes;  // [faces_at, size) of pose 0
-    std::string uvs;    // the texture coordinate fields of each vertex record, in order
+    std::unique_ptr<char[]> bytes;  // [faces_at, size) of pose 0 (not zero-filled first)
+    size_t size = 0;
+    std::string uvs;  // the texture coordinate fields of each vertex record, in order
 };
 
 // The texture coordinate fields of every vertex record, read in chunks of records.
@@ -222,8 +223,9 @@ std::optional<FaceBytes> face_bytes(const std::string& path) {
     Fd file(path);
     std::optional<PlyLayout> layout = binary_ply_layout(file.fd);
     if (!layout) return std::nullopt;
-    FaceBytes f{*layout, std::string(size_t(layout->size - layout->faces_at), '\0'), {}};
-    if (!read_at(file.fd, f.bytes.data(), f.bytes.size(), layout->faces_at)) return std::nullopt;
+    const size_t size = size_t(layout->size - layout->faces_at);
+    FaceBytes f{*layout, std::unique_ptr<char[]>(new char[size]), size, {}};
+    if (!read_at(file.fd, f.bytes.get(), size, layout->faces_at)) return std::nullopt;
     if (!uv_bytes(file.fd, *layout, f.uvs)) return std::nullopt;
     return f;
 }
@@ -239,10 +241,10 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
         return false;
     constexpr size_t kChunk = size_t(1) << 22;
     char* chunk = scratch(kChunk);
-    for (size_t at = 0; at < first.bytes.size(); at += kChunk) {
-        const size_t n = std::min(kChunk, first.bytes.size() - at);
+    for (size_t at = 0; at < first.size; at += kChunk) {
+        const size_t n = std::min(kChunk, first.size - at);
         if (!read_at(file.fd, chunk, n, layout->faces_at + at)) return false;
-        if (std::memcmp(chunk, first.bytes.data() + at, n) != 0) return false;
+        if (std::memcmp(chunk, first.bytes.get() + at, n) != 0) return false;
     }
     std::string uvs;
     return uv_bytes(file.fd, *layout, uvs) && uvs == first.uvs;

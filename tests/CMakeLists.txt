@@ -19,7 +19,9 @@ if(NOT TARGET keybake_cuda)
   list(FILTER KB_GPU_TEST_SOURCES EXCLUDE REGEX "/tests/cuda/cuda_[a-z_]+_test\\.cpp$")
 endif()
 
-add_executable(keybake_tests ${KB_TEST_SOURCES} support/fixtures.cpp)
+# With keybake's own operator new (cli/huge_pages.cpp), as the binary has it.
+add_executable(keybake_tests ${KB_TEST_SOURCES} support/fixtures.cpp
+                             ${PROJECT_SOURCE_DIR}/cli/huge_pages.cpp)
 target_compile_options(keybake_tests PRIVATE ${KB_WARNINGS})
 target_link_libraries(keybake_tests PRIVATE keybake_cli keybake_figure OpenMeshCore
                                             TinyGLTF::TinyGLTF GTest::gtest_main)

@@ -1,0 +1,72 @@
+// The keybake executable's operator new: large blocks (a pose's positions, a face list, a
+// morph target being written) start on a 2 MiB boundary and are marked for transparent huge
+// pages, so that first touching them costs one page fault per 2 MiB instead of one per
+// 4 KiB. A bake touches tens of megabytes of fresh memory, and on a virtual machine each
+// fault is dear: on the development VM (THP "madvise") this took a 5 x 232k-vertex .glb bake
+// from 0.32 s to about 0.23 s (docs/performance.md). Memory comes from malloc and goes back
+// with free, as the library's own operator new and delete do; only the alignment and the
+// advice differ. Small blocks are plain malloc.
+//
+// Linked into the keybake executable only: never into the Python module (it would replace
+// operator new for the whole Python process) and not under AddressSanitizer, whose own
+// operator new checks every allocation.
+#include <sys/mman.h>
+
+#include <cstdlib>
+#include <new>
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define KB_NO_HUGE_PAGES 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define KB_NO_HUGE_PAGES 1
+#endif
+
+#if defined(MADV_HUGEPAGE) && !defined(KB_NO_HUGE_PAGES)
+
+namespace {
+
+constexpr size_t kHugePage = size_t(2) << 20;
+
+void* allocate(size_t size) {
+    for (;;) {
+        void* p = nullptr;
+        if (size >= kHugePage) {
+            if (posix_memalign(&p, kHugePage, size) != 0) p = nullptr;
+            // Only whole huge pages: the tail stays in small pages, so resident memory is
+            // what is touched. Advice, never an error when the kernel declines it.
+            if (p) madvise(p, size & ~(kHugePage - 1), MADV_HUGEPAGE);
+        } else {
+            p = std::malloc(size ? size : 1);
+        }
+        if (p) return p;
+        std::new_handler handler = std::get_new_handler();
+        if (!handler) throw std::bad_alloc();
+        handler();
+    }
+}
+
+}  // namespace
+
+void* operator new(size_t size) {
+    return allocate(size);
+}
+void* operator new[](size_t size) {
+    return allocate(size);
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, size_t) noexcept {
+    std::free(p);
+}
+
+#endif
