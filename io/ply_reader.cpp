@@ -603,6 +603,124 @@ void read_faces(const Header& h, Src& src, Mesh& m) {
     }
 }
 
+// A scalar of type t at p, as BinarySource::read_real gives it (integers exactly).
+double load_real(const char* p, Type t, bool big_endian) {
+    switch (t) {
+        case Type::i8:
+            return int8_t(*p);
+        case Type::u8:
+            return uint8_t(*p);
+        case Type::i16:
+            return scan::load<int16_t>(p, big_endian);
+        case Type::u16:
+            return scan::load<uint16_t>(p, big_endian);
+        case Type::i32:
+            return scan::load<int32_t>(p, big_endian);
+        case Type::u32:
+            return scan::load<uint32_t>(p, big_endian);
+        case Type::f32:
+            return double(scan::load<float>(p, big_endian));
+        case Type::f64:
+            return scan::load<double>(p, big_endian);
+    }
+    return 0;
+}
+
+// The fast paths of a binary body: the records of the common layouts read in one loop, with
+// the bounds checked once for the element and every value checked as read_vertices and
+// read_faces check it. They give exactly what those give, or false at the first thing those
+// would refuse (or a layout they do not handle), and the general reader then reads the
+// element again from its start, for the message.
+template <typename Src>
+bool read_vertices_fast(const Header&, Src&, Mesh&) {
+    return false;  // ASCII
+}
+
+bool read_vertices_fast(const Header& h, BinarySource& src, Mesh& m) {
+    const Element& e = *src.el;
+    struct Field {
+        size_t offset;
+        Type type;
+        Role role;
+    };
+    std::vector<Field> fields;
+    size_t stride = 0;
+    for (const Property& p : e.props) {
+        if (p.list) return false;
+        if (p.role != Role::skip) fields.push_back({stride, p.type, p.role});
+        stride += type_size(p.type);
+    }
+    if (stride == 0 || e.count > src.bytes_left() / stride) return false;
+    const char* records = src.data + src.pos;
+    for (size_t i = 0; i < size_t(e.count); ++i) {
+        const char* record = records + i * stride;
+        float* pos = m.positions.data() + 3 * i;
+        float* col = h.colors ? m.colors.data() + 4 * i : nullptr;
+        float* uv = h.uvs ? m.uvs.data() + 2 * i : nullptr;
+        for (const Field& f : fields) {
+            double v = load_real(record + f.offset, f.type, src.big_endian);
+            if (!std::isfinite(v)) return false;
+            if (f.role <= Role::z) {
+                if (std::fabs(v) > FLT_MAX) return false;
+                pos[int(f.role) - int(Role::x)] = float(v);
+            } else if (f.role == Role::u || f.role == Role::v) {
+                if (std::fabs(v) > FLT_MAX) return false;
+                uv[f.role == Role::u ? 0 : 1] = float(v);
+            } else {
+                if (is_integer(f.type)) v /= double(type_max(f.type));
+                col[int(f.role) - int(Role::red)] = float(std::fmin(1.0, std::fmax(0.0, v)));
+            }
+        }
+    }
+    src.pos += size_t(e.count) * stride;
+    return true;
+}
+
+template <typename Src>
+bool read_faces_fast(const Header&, Src&, Mesh&) {
+    return false;  // ASCII
+}
+
+// Faces of one property, a list of int or uint vertex indices (Blender's, MakeHuman's).
+bool read_faces_fast(const Header&, BinarySource& src, Mesh& m) {
+    const Element& e = *src.el;
+    if (e.props.size() != 1 || !e.props[0].list || e.props[0].role != Role::indices) return false;
+    const Property& p = e.props[0];
+    if (p.type != Type::i32 && p.type != Type::u32) return false;
+    const size_t count_size = type_size(p.count_type);
+    const uint64_t vcount = m.vertex_count();
+    const char* data = src.data;
+    const bool be = src.big_endian, signed_indices = p.type == Type::i32;
+    size_t pos = src.pos;
+    auto fail = [&m] {
+        m.face_indices.clear();
+        m.face_offsets.resize(1);
+        return false;
+    };
+    for (uint64_t i = 0; i < e.count; ++i) {
+        if (src.size - pos < count_size) return fail();
+        const double count = load_real(data + pos, p.count_type, be);
+        pos += count_size;
+        if (count < 3 || count > double(vcount)) return fail();
+        const size_t n = size_t(count);
+        if (n > (src.size - pos) / 4 || m.face_indices.size() + n > UINT32_MAX) return fail();
+        if (i == 0) {
+            uint64_t guess = e.count * uint64_t(n);
+            uint64_t room = (src.size - pos) / 4 + uint64_t(n);
+            m.face_indices.reserve(size_t(std::min(guess, room)));
+        }
+        for (size_t k = 0; k < n; ++k, pos += 4) {
+            int64_t v = signed_indices ? int64_t(scan::load<int32_t>(data + pos, be))
+                                       : int64_t(scan::load<uint32_t>(data + pos, be));
+            if (v < 0 || uint64_t(v) >= vcount) return fail();
+            m.face_indices.push_back(uint32_t(v));
+        }
+        m.face_offsets.push_back(uint32_t(m.face_indices.size()));
+    }
+    src.pos = pos;
+    return true;
+}
+
 template <typename Src>
 void read_body(const Header& h, Src& src, Mesh& m) {
     for (size_t ei = 0; ei < h.elements.size(); ++ei) {
@@ -610,9 +728,9 @@ void read_body(const Header& h, Src& src, Mesh& m) {
         src.el = &e;
         if (e.props.empty()) continue;  // records of nothing: no bytes, no values
         if (int(ei) == h.vertex) {
-            read_vertices(h, src, m);
+            if (!read_vertices_fast(h, src, m)) read_vertices(h, src, m);
         } else if (int(ei) == h.face) {
-            read_faces(h, src, m);
+            if (!read_faces_fast(h, src, m)) read_faces(h, src, m);
         } else {
             for (uint64_t i = 0; i < e.count; ++i) {
                 src.index = i;

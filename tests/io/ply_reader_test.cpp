@@ -759,5 +759,71 @@ TEST(PlyReader, TexnumberGivesOneMaterialPerTextureTheFacesUse) {
     EXPECT_EQ(one.texture, "unused.png");
 }
 
+// Blender's layout (fixed-size vertex records, one list of uint indices per face) is read by
+// the binary fast path; the same values written as ASCII go through the general reader. Both
+// byte orders must give exactly what ASCII gives, and a cut anywhere in the body is still
+// "truncated".
+TEST(PlyReader, BinaryFastPathGivesWhatTheGeneralReaderGives) {
+    const int n = 500, faces = 300;
+    uint32_t seed = 12345;
+    auto next = [&seed] {
+        seed = seed * 1664525u + 1013904223u;
+        return seed >> 8;
+    };
+    std::vector<double> values;  // per vertex: x y z nx ny nz (float), r g b a (uchar), s t
+    for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < 6; ++k) values.push_back(float((int(next() % 20001) - 10000) * 1e-3));
+        for (int k = 0; k < 4; ++k) values.push_back(next() % 256);
+        for (int k = 0; k < 2; ++k) values.push_back(float((next() % 10001) * 1e-4));
+    }
+    std::vector<std::vector<uint32_t>> polygons;
+    for (int f = 0; f < faces; ++f) {
+        std::vector<uint32_t> poly(3 + next() % 4);
+        for (uint32_t& v : poly) v = next() % n;
+        polygons.push_back(poly);
+    }
+    auto write = [&](Fmt fmt, const char* index_type) {
+        Ply p(fmt);
+        p.h("element vertex " + std::to_string(n)).h(kXyz);
+        p.h("property float nx").h("property float ny").h("property float nz");
+        p.h("property uchar red").h("property uchar green").h("property uchar blue");
+        p.h("property uchar alpha").h("property float s").h("property float t");
+        p.h("element face " + std::to_string(faces));
+        p.h(std::string("property list uchar ") + index_type + " vertex_indices");
+        for (int i = 0; i < n; ++i) {
+            for (int k = 0; k < 12; ++k)
+                p.v(k >= 6 && k < 10 ? "uchar" : "float", values[12 * i + k]);
+            p.row();
+        }
+        for (const auto& poly : polygons) {
+            p.v("uchar", double(poly.size()));
+            for (uint32_t v : poly) p.v(index_type, v);
+            p.row();
+        }
+        return p;
+    };
+    const Mesh ascii = parse(write(Fmt::ascii, "uint").bytes());
+    ASSERT_EQ(ascii.vertex_count(), size_t(n));
+    ASSERT_EQ(ascii.face_offsets.size(), size_t(faces + 1));
+    for (Fmt fmt : {Fmt::le, Fmt::be})
+        for (const char* index_type : {"uint", "int"}) {
+            const Ply p = write(fmt, index_type);
+            const Mesh m = parse(p.bytes());
+            EXPECT_EQ(m.positions, ascii.positions);
+            EXPECT_EQ(m.colors, ascii.colors);
+            EXPECT_EQ(m.uvs, ascii.uvs);
+            EXPECT_EQ(m.face_offsets, ascii.face_offsets);
+            EXPECT_EQ(m.face_indices, ascii.face_indices);
+            const std::string full = p.bytes();
+            // Cut in the vertex records, the header's size check refuses the file; cut in the
+            // faces, the reader finds where it ends.
+            for (size_t len = p.head.size() + 11; len < full.size(); len += 97) {
+                std::string msg = error_of(full.substr(0, len));
+                EXPECT_TRUE(has(msg, "truncated (file ends)") || has(msg, "the file has only"))
+                    << len << ": " << msg;
+            }
+        }
+}
+
 }  // namespace
 }  // namespace kb
