@@ -110,6 +110,24 @@ void AtomicFile::append(AtomicFile& source, size_t size) {
     }
 }
 
+bool AtomicFile::insert_front(std::string_view bytes) {
+#ifdef FALLOC_FL_INSERT_RANGE
+    flush();
+    if (bytes.empty()) return true;
+    if (fallocate(fd_, FALLOC_FL_INSERT_RANGE, 0, off_t(bytes.size())) != 0) return false;
+    for (size_t at = 0; at < bytes.size();) {
+        ssize_t n = pwrite(fd_, bytes.data() + at, bytes.size() - at, off_t(at));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) fail("write failed");
+        at += size_t(n);
+    }
+    return true;
+#else
+    (void)bytes;
+    return false;
+#endif
+}
+
 void AtomicFile::copy_buffered(AtomicFile& source, size_t offset, size_t size) {
     std::string block(std::min(size, kBufferSize), '\0');
     while (size > 0) {

@@ -34,6 +34,12 @@ public:
     // then copies it behind the JSON, which it can only write once the chunk is known.
     // Throws OutputError.
     void append(AtomicFile& source, size_t size);
+    // Puts `bytes` before everything written so far, without copying it: the filesystem
+    // shifts the file's blocks (fallocate FALLOC_FL_INSERT_RANGE; ext4 and XFS have it).
+    // `bytes` must be a whole number of the filesystem's blocks (4096 bytes is on ext4 and
+    // XFS). False, the file unchanged, where the filesystem or the kernel cannot; throws
+    // OutputError when writing the bytes into the inserted range fails.
+    bool insert_front(std::string_view bytes);
 
     const std::string& path() const { return path_; }
     const std::string& temp_path() const { return temp_; }

@@ -198,10 +198,11 @@ public:
         std::vector<const std::string*> embedded;
         if (options_.binary)
             for (const TextureFile& t : textures) embedded.push_back(&t.bytes);
-        // Buffer 0 is written as it is planned: to the .bin itself (a .gltf), or to a
-        // scratch file beside the .glb that becomes its BIN chunk once the JSON before it is
-        // known (an AtomicFile never committed, named after the .glb so that an error
-        // writing it names the output). Neither is final until the whole is written.
+        // Buffer 0 is written as it is planned: to the .bin itself (a .gltf), or to the
+        // .glb's temporary, which becomes the .glb once its header and JSON are put in front
+        // (gltf::write_glb: in place where the filesystem can, else copied behind them into
+        // another; named after the .glb either way, so that an error writing it names the
+        // output). Neither is final until the whole is written.
         AtomicFile bin(options_.binary ? path_ : gltf_buffer_path(path_));
         PoseReader keyframes(*poses_, triangles_, pool_);
         gltf::Layout layout = gltf::plan_layout(
