@@ -51,7 +51,8 @@ int Buffers::add_accessor(Accessor a) {
 
 namespace {
 const char kZeros[4] = {0, 0, 0, 0};
-}
+constexpr size_t kWritebackEvery = size_t(4) << 20;
+}  // namespace
 
 void Buffers::put(size_t offset, size_t length, const std::function<void(ViewOut&)>& write) {
     if (!file_) throw std::logic_error("glTF writer: a buffer view added before stream_to()");
@@ -62,6 +63,13 @@ void Buffers::put(size_t offset, size_t length, const std::function<void(ViewOut
         throw std::logic_error("glTF writer: view planned as " + std::to_string(length) +
                                " bytes wrote " + std::to_string(out.written));
     written_ = offset + length;
+    // The disk starts on what is written while the rest is computed, so the fsync at the end
+    // has less to wait for.
+    if (written_ - started_ >= kWritebackEvery) {
+        file_->flush();
+        file_->start_writeback();
+        started_ = written_;
+    }
 }
 
 void Buffers::finish() {

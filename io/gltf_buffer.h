@@ -96,6 +96,7 @@ private:
 
     AtomicFile* file_ = nullptr;
     size_t written_ = 0;  // bytes of buffer 0 in file_
+    size_t started_ = 0;  // of those, the bytes whose writeback was started
     std::vector<View> views_;
     std::vector<Accessor> accessors_;
     size_t length_ = 0;
