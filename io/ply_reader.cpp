@@ -604,7 +604,7 @@ void read_faces(const Header& h, Src& src, Mesh& m) {
 }
 
 // A scalar of type t at p, as BinarySource::read_real gives it (integers exactly).
-double load_real(const char* p, Type t, bool big_endian) {
+[[gnu::always_inline]] inline double load_real(const char* p, Type t, bool big_endian) {
     switch (t) {
         case Type::i8:
             return int8_t(*p);
@@ -666,6 +666,9 @@ bool read_vertices_fast(const Header& h, BinarySource& src, Mesh& m) {
             } else if (f.role == Role::u || f.role == Role::v) {
                 if (std::fabs(v) > FLT_MAX) return false;
                 uv[f.role == Role::u ? 0 : 1] = float(v);
+            } else if (f.type == Type::u8 || f.type == Type::u16 || f.type == Type::u32) {
+                // In [0, 1] already, where the clamp below changes nothing.
+                col[int(f.role) - int(Role::red)] = float(v / double(type_max(f.type)));
             } else {
                 if (is_integer(f.type)) v /= double(type_max(f.type));
                 col[int(f.role) - int(Role::red)] = float(std::fmin(1.0, std::fmax(0.0, v)));
@@ -681,7 +684,8 @@ bool read_faces_fast(const Header&, Src&, Mesh&) {
     return false;  // ASCII
 }
 
-// Faces of one property, a list of int or uint vertex indices (Blender's, MakeHuman's).
+// Faces of one property, a list of int or uint vertex indices (Blender's, MakeHuman's): a
+// first pass over the counts sizes the arrays, a second fills them.
 bool read_faces_fast(const Header&, BinarySource& src, Mesh& m) {
     const Element& e = *src.el;
     if (e.props.size() != 1 || !e.props[0].list || e.props[0].role != Role::indices) return false;
@@ -691,31 +695,40 @@ bool read_faces_fast(const Header&, BinarySource& src, Mesh& m) {
     const uint64_t vcount = m.vertex_count();
     const char* data = src.data;
     const bool be = src.big_endian, signed_indices = p.type == Type::i32;
+    if (m.face_offsets.size() != 1 || !m.face_indices.empty()) return false;
+    uint64_t total = 0;
     size_t pos = src.pos;
-    auto fail = [&m] {
-        m.face_indices.clear();
-        m.face_offsets.resize(1);
-        return false;
-    };
     for (uint64_t i = 0; i < e.count; ++i) {
-        if (src.size - pos < count_size) return fail();
+        if (src.size - pos < count_size) return false;
         const double count = load_real(data + pos, p.count_type, be);
         pos += count_size;
-        if (count < 3 || count > double(vcount)) return fail();
+        if (count < 3 || count > double(vcount)) return false;
         const size_t n = size_t(count);
-        if (n > (src.size - pos) / 4 || m.face_indices.size() + n > UINT32_MAX) return fail();
-        if (i == 0) {
-            uint64_t guess = e.count * uint64_t(n);
-            uint64_t room = (src.size - pos) / 4 + uint64_t(n);
-            m.face_indices.reserve(size_t(std::min(guess, room)));
-        }
+        if (n > (src.size - pos) / 4) return false;
+        pos += 4 * n;
+        total += n;
+    }
+    if (total > UINT32_MAX) return false;
+    m.face_offsets.resize(size_t(e.count) + 1);
+    m.face_indices.resize(size_t(total));
+    uint32_t* offsets = m.face_offsets.data();
+    uint32_t* indices = m.face_indices.data();
+    uint32_t at = 0;
+    pos = src.pos;
+    for (uint64_t i = 0; i < e.count; ++i) {
+        const size_t n = size_t(load_real(data + pos, p.count_type, be));
+        pos += count_size;
         for (size_t k = 0; k < n; ++k, pos += 4) {
             int64_t v = signed_indices ? int64_t(scan::load<int32_t>(data + pos, be))
                                        : int64_t(scan::load<uint32_t>(data + pos, be));
-            if (v < 0 || uint64_t(v) >= vcount) return fail();
-            m.face_indices.push_back(uint32_t(v));
+            if (v < 0 || uint64_t(v) >= vcount) {
+                m.face_indices.clear();
+                m.face_offsets.resize(1);
+                return false;
+            }
+            indices[at++] = uint32_t(v);
         }
-        m.face_offsets.push_back(uint32_t(m.face_indices.size()));
+        offsets[i + 1] = at;
     }
     src.pos = pos;
     return true;

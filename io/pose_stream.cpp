@@ -410,7 +410,24 @@ private:
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings) {
     if (paths.empty()) throw InputError("no poses");
-    Mesh mesh = read_mesh(paths[0]);
+    const size_t p = paths.size();
+    // Pose 0's face bytes (read, not parsed), then on the pool: pose 0 parsed (task 0) while
+    // every other pose's face bytes are compared with them, one file per thread.
+    std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
+    Mesh mesh;
+    std::exception_ptr first_error;
+    std::vector<char> same_bytes(p, 0);
+    pool.run(p, [&](size_t k) {
+        try {
+            if (k == 0)
+                mesh = read_mesh(paths[0]);
+            else
+                same_bytes[k] = first_faces && same_face_bytes(paths[k], *first_faces);
+        } catch (...) {
+            if (k == 0) first_error = std::current_exception();  // else: read whole below
+        }
+    });
+    if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     resolve_textures(mesh, paths[0], true);
     Mesh first;  // what the other poses are compared with
@@ -423,15 +440,15 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     const size_t m = mesh.vertex_count();
     const bool first_colors = mesh.has_colors();
 
-    // Every other pose, one file per thread: its face bytes, or read whole and compared.
-    const size_t p = paths.size();
-    std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
+    // The poses whose bytes differ from pose 0's, one file per thread: read whole and compared.
+    std::vector<size_t> whole;
+    for (size_t k = 1; k < p; ++k)
+        if (!same_bytes[k]) whole.push_back(k);
     std::vector<char> has_colors(p, first_colors);
     std::vector<std::exception_ptr> errors(p);
-    pool.run(p - 1, [&](size_t i) {
-        const size_t k = i + 1;
+    pool.run(whole.size(), [&](size_t i) {
+        const size_t k = whole[i];
         try {
-            if (first_faces && same_face_bytes(paths[k], *first_faces)) return;
             Mesh other = read_mesh(paths[k]);
             resolve_textures(other, paths[k], false);
             check_same_topology(first, m, paths[0], other, paths[k]);
