@@ -3,13 +3,13 @@
 // pages, so that first touching them costs one page fault per 2 MiB instead of one per
 // 4 KiB. A bake touches tens of megabytes of fresh memory, and on a virtual machine each
 // fault is dear: on the development VM (THP "madvise") this took a 5 x 232k-vertex .glb bake
-// from 0.32 s to about 0.23 s (docs/performance.md). Memory comes from malloc and goes back
+// from 0.32-0.35 s to 0.21-0.23 s (docs/performance.md). Memory comes from malloc and goes back
 // with free, as the library's own operator new and delete do; only the alignment and the
 // advice differ. Small blocks are plain malloc.
 //
-// Linked into the keybake executable only: never into the Python module (it would replace
-// operator new for the whole Python process) and not under AddressSanitizer, whose own
-// operator new checks every allocation.
+// Linked into the keybake executable (and keybake_tests, which check it): never into the
+// Python module (it would replace operator new for the whole Python process), and left out
+// under AddressSanitizer, whose own operator new checks every allocation.
 #include <sys/mman.h>
 
 #include <cstdlib>
