@@ -424,6 +424,33 @@ struct AsciiSource {
     }
 };
 
+// An integer of type t at p in the given byte order (0 for the float types).
+[[gnu::always_inline]] inline int64_t load_int(const char* p, Type t, bool big_endian) {
+    switch (t) {
+        case Type::i8:
+            return int8_t(*p);
+        case Type::u8:
+            return uint8_t(*p);
+        case Type::i16:
+            return scan::load<int16_t>(p, big_endian);
+        case Type::u16:
+            return scan::load<uint16_t>(p, big_endian);
+        case Type::i32:
+            return scan::load<int32_t>(p, big_endian);
+        case Type::u32:
+            return scan::load<uint32_t>(p, big_endian);
+        default:
+            return 0;
+    }
+}
+
+// A scalar of type t at p as a double (integers exactly).
+[[gnu::always_inline]] inline double load_real(const char* p, Type t, bool big_endian) {
+    if (t == Type::f32) return double(scan::load<float>(p, big_endian));
+    if (t == Type::f64) return scan::load<double>(p, big_endian);
+    return double(load_int(p, t, big_endian));
+}
+
 // Reads a binary body in either byte order.
 struct BinarySource {
     const char* data;
@@ -452,30 +479,13 @@ struct BinarySource {
         need(type_size(t));
         const char* p = data + pos;
         pos += type_size(t);
-        switch (t) {
-            case Type::i8:
-                return int8_t(*p);
-            case Type::u8:
-                return uint8_t(*p);
-            case Type::i16:
-                return scan::load<int16_t>(p, big_endian);
-            case Type::u16:
-                return scan::load<uint16_t>(p, big_endian);
-            case Type::i32:
-                return scan::load<int32_t>(p, big_endian);
-            case Type::u32:
-                return scan::load<uint32_t>(p, big_endian);
-            default:
-                return 0;  // not reached: float types are rejected in the header
-        }
+        return load_int(p, t, big_endian);  // float types are rejected in the header
     }
     double read_real(Type t, const Property& p) {
         if (is_integer(t)) return double(read_int(t, p));
         need(type_size(t));
-        const char* q = data + pos;
+        const double v = load_real(data + pos, t, big_endian);
         pos += type_size(t);
-        double v = t == Type::f32 ? double(scan::load<float>(q, big_endian))
-                                  : scan::load<double>(q, big_endian);
         if (!std::isfinite(v)) fail("property " + quoted(p.name) + " is not a finite number");
         return v;
     }
@@ -601,29 +611,6 @@ void read_faces(const Header& h, Src& src, Mesh& m) {
         m.face_offsets.push_back(uint32_t(m.face_indices.size()));
         src.end_record();
     }
-}
-
-// A scalar of type t at p, as BinarySource::read_real gives it (integers exactly).
-[[gnu::always_inline]] inline double load_real(const char* p, Type t, bool big_endian) {
-    switch (t) {
-        case Type::i8:
-            return int8_t(*p);
-        case Type::u8:
-            return uint8_t(*p);
-        case Type::i16:
-            return scan::load<int16_t>(p, big_endian);
-        case Type::u16:
-            return scan::load<uint16_t>(p, big_endian);
-        case Type::i32:
-            return scan::load<int32_t>(p, big_endian);
-        case Type::u32:
-            return scan::load<uint32_t>(p, big_endian);
-        case Type::f32:
-            return double(scan::load<float>(p, big_endian));
-        case Type::f64:
-            return scan::load<double>(p, big_endian);
-    }
-    return 0;
 }
 
 // The fast paths of a binary body: the records of the common layouts read in one loop, with

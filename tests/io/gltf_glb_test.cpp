@@ -104,23 +104,8 @@ TEST(Glb, ASmallChunkIsPaddedToFourBytesOnly) {
 
 // A real bake whose chunk is over 8 MiB: the file written in place loads, with its targets.
 TEST(Glb, ABakeWrittenInPlaceLoads) {
-    const uint32_t w = 450;  // 202,500 vertices: positions, normals and indices over 8 MiB
-    PoseSet poses;
-    for (int k = 0; k < 3; ++k) {
-        Mesh m;
-        for (uint32_t y = 0; y < w; ++y)
-            for (uint32_t x = 0; x < w; ++x)
-                m.positions.insert(m.positions.end(),
-                                   {float(x), float(y), float(k) * float((x * y) % 7)});
-        m.face_offsets = {0};
-        for (uint32_t y = 0; y + 1 < w; ++y)
-            for (uint32_t x = 0; x + 1 < w; ++x) {
-                uint32_t a = y * w + x;
-                m.face_indices.insert(m.face_indices.end(), {a, a + 1, a + w + 1, a + w});
-                m.face_offsets.push_back(uint32_t(m.face_indices.size()));
-            }
-        add_pose(poses, std::move(m), "pose_" + std::to_string(k) + ".ply");
-    }
+    const size_t m = 400000;  // positions and normals alone: 9.6 MB
+    PoseSet poses = test::random_pose_set(3, m, false);
     const std::string path = test::scratch_dir("glb_bake") + "/anim.glb";
     Timeline tl = make_timeline(3, 0, {}, 10);
     ThreadPool pool(2);
@@ -136,7 +121,7 @@ TEST(Glb, ABakeWrittenInPlaceLoads) {
     ASSERT_EQ(model.meshes.size(), 1u);
     EXPECT_EQ(model.meshes[0].primitives[0].targets.size(), 2u);
     EXPECT_EQ(model.accessors[size_t(model.meshes[0].primitives[0].attributes["POSITION"])].count,
-              size_t(w) * w);
+              m);
 }
 
 }  // namespace
