@@ -10,6 +10,7 @@
 // Linked into the keybake executable (and keybake_tests, which check it): never into the
 // Python module (it would replace operator new for the whole Python process), and left out
 // under AddressSanitizer, whose own operator new checks every allocation.
+#include <malloc.h>
 #include <sys/mman.h>
 
 #include <cstdlib>
@@ -29,6 +30,16 @@
 namespace {
 
 constexpr size_t kHugePage = size_t(2) << 20;
+
+// Blocks of a huge page or more always get their own mapping, given back when freed: glibc
+// otherwise raises that threshold as large blocks are freed and serves the next ones from
+// its heap, whose advised ranges small blocks then share (a whole huge page resident for a
+// few of them). Measured on the 5 x 232k .glb bake: 0.22-0.24 s -> 0.16-0.20 s, and 1 to 3
+// MB less at the peak (docs/performance.md). The renderer sets its own (render/
+// plugin_loader.cpp: llvmpipe's buffers stay in the heap).
+[[gnu::constructor]] void fixed_mmap_threshold() {
+    mallopt(M_MMAP_THRESHOLD, int(kHugePage));
+}
 
 void* allocate(size_t size) {
     for (;;) {
