@@ -34,7 +34,7 @@ constexpr size_t kHugePage = size_t(2) << 20;
 // Blocks of a huge page or more always get their own mapping, given back when freed: glibc
 // otherwise raises that threshold as large blocks are freed and serves the next ones from
 // its heap, whose advised ranges small blocks then share (a whole huge page resident for a
-// few of them). Measured on the 5 x 232k .glb bake: 0.22-0.24 s -> 0.16-0.20 s, and 1 to 3
+// few of them). Measured on the 5 x 232k .glb bake: 0.22-0.24 s -> 0.15-0.20 s, and 1 to 3
 // MB less at the peak (docs/performance.md). The renderer sets its own (render/
 // plugin_loader.cpp: llvmpipe's buffers stay in the heap).
 [[gnu::constructor]] void fixed_mmap_threshold() {
