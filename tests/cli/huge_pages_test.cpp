@@ -9,16 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace {
+#include "tests/support/fixtures.h"
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define KB_TEST_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define KB_TEST_ASAN 1
-#endif
+namespace {
 
 constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
 
@@ -52,9 +45,8 @@ std::string thp_mode() {
 }  // namespace
 
 TEST(HugePages, LargeBlocksStartOnAHugePageAndAreAdvisedSo) {
-#ifdef KB_TEST_ASAN
-    GTEST_SKIP() << "AddressSanitizer's operator new is in use";
-#else
+    if (kb::test::address_sanitizer_build())
+        GTEST_SKIP() << "AddressSanitizer's operator new is in use";
     std::unique_ptr<char[]> block(new char[8 << 20]);
     EXPECT_EQ(reinterpret_cast<uintptr_t>(block.get()) % kHugePage, 0u);
     std::vector<float> positions(3 * 232000);  // a dense character's positions: 2.8 MB
@@ -63,7 +55,6 @@ TEST(HugePages, LargeBlocksStartOnAHugePageAndAreAdvisedSo) {
     if (mode.find("[madvise]") == std::string::npos && mode.find("[always]") == std::string::npos)
         GTEST_SKIP() << "transparent huge pages are off here: " << mode;
     EXPECT_EQ(smaps_field(block.get(), "THPeligible:"), 1);
-#endif
 }
 
 TEST(HugePages, SmallBlocksAndEveryFormOfNewAndDeleteWork) {
