@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -17,12 +18,44 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <gtest/gtest.h>
+
 namespace kb::test {
 
-std::string scratch_dir(const std::string& name) {
+namespace {
+
+// This test program's scratch root: $TMPDIR/keybake-test-<pid>. ctest runs each test in its
+// own process, so every test gets its own root.
+std::filesystem::path scratch_root() {
     const char* tmp = std::getenv("TMPDIR");
-    std::filesystem::path dir = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
-                                ("keybake-test-" + std::to_string(getpid())) / name;
+    return std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
+           ("keybake-test-" + std::to_string(getpid()));
+}
+
+// The root is removed when the program ends (pose sets of hundreds of MB otherwise pile up
+// run after run), unless a test failed, whose files are then worth a look, or
+// KEYBAKE_KEEP_SCRATCH is set.
+class RemoveScratchRoot : public ::testing::Environment {
+public:
+    void TearDown() override {
+        const std::filesystem::path root = scratch_root();
+        std::error_code ec;
+        if (!std::filesystem::exists(root, ec)) return;
+        const char* keep = std::getenv("KEYBAKE_KEEP_SCRATCH");
+        if ((keep && *keep) || ::testing::UnitTest::GetInstance()->Failed()) {
+            std::fprintf(stderr, "keybake tests: scratch files kept in %s\n", root.c_str());
+            return;
+        }
+        std::filesystem::remove_all(root, ec);
+    }
+};
+[[maybe_unused]] const ::testing::Environment* const kRemoveScratchRoot =
+    ::testing::AddGlobalTestEnvironment(new RemoveScratchRoot);
+
+}  // namespace
+
+std::string scratch_dir(const std::string& name) {
+    std::filesystem::path dir = scratch_root() / name;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();

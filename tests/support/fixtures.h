@@ -12,6 +12,8 @@
 namespace kb::test {
 
 // A fresh, empty directory for one test (under $TMPDIR or /tmp), removed first if it exists.
+// All of them go when the test program ends, unless a test failed or KEYBAKE_KEEP_SCRATCH is
+// set.
 std::string scratch_dir(const std::string& name);
 
 void write_file(const std::string& path, const std::string& bytes);
