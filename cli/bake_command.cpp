@@ -122,8 +122,7 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
     if (s.dry_run)
         return dry_run(s.json, poses, timeline, range, s.time, scheme,
                        output_names(*plan.format, s.output, plan.sink.pattern, range),
-                       std::string(plan.format->extension) != ".glb" &&
-                           std::string(plan.format->extension) != ".gltf");
+                       plan.format->blended);
 
     // Frame files already there: kept (--skip-existing), refused (-n), or left from an
     // earlier, longer run past this animation's last frame (reported; --clean removes them).

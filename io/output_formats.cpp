@@ -43,37 +43,35 @@ std::unique_ptr<FrameSink> make_pc2(const SinkOptions& o) {
 using C = OutputCommand;
 using F = OutputFiles;
 
-// name, extension, example, description, command, files, colours, UVs, materials, writer
+// name, extension, example, description, command, files, blended, writer
 const OutputFormat kFormats[] = {
     {"glb", ".glb", "anim.glb",
      "glTF 2.0 binary: keyframes as morph targets, the weights as an animation", C::bake, F::one,
-     true, false, false, make_glb},
+     false, make_glb},
     {"gltf", ".gltf", "anim.gltf",
-     "glTF 2.0 JSON plus a .bin buffer beside it (same content as .glb)", C::bake, F::one, true,
-     false, false, make_gltf, gltf_buffer_path},
+     "glTF 2.0 JSON plus a .bin buffer beside it (same content as .glb)", C::bake, F::one, false,
+     make_gltf, gltf_buffer_path},
     {"ply", ".ply", "frames/frame_%04d.ply",
      "one PLY mesh per frame (binary little-endian, or --ascii); still.ply for one frame", C::bake,
-     F::either, true, false, false, make_ply},
+     F::either, true, make_ply},
     {"off", ".off", "frames/frame_%04d.off", "one OFF mesh per frame (COFF with colours)", C::bake,
-     F::either, true, false, false, make_off},
+     F::either, true, make_off},
     {"obj", ".obj", "frames/frame_%04d.obj", "one Wavefront OBJ mesh per frame", C::bake, F::either,
-     true, false, false, make_obj},
+     true, make_obj},
     {"pc2", ".pc2", "anim.pc2",
      "PC2 point cache (Blender's Mesh Cache modifier) plus the rest mesh as .ply", C::bake, F::one,
-     false, false, false, make_pc2, pc2_rest_mesh_path},
+     true, make_pc2, pc2_rest_mesh_path},
     {"png", ".png", "frames/frame_%04d.png",
-     "PNG images, one per frame (or still.png for one frame)", C::render, F::either, true, false,
-     false, nullptr},
-    {"gif", ".gif", "anim.gif", "one looping animated GIF", C::render, F::one, true, false, false,
-     nullptr},
+     "PNG images, one per frame (or still.png for one frame)", C::render, F::either, true, nullptr},
+    {"gif", ".gif", "anim.gif", "one looping animated GIF", C::render, F::one, true, nullptr},
     {"mp4", ".mp4", "turntable.mp4",
      "MP4 video: H.264 (or --video-codec vp9), yuv420p BT.709, index first (+faststart)", C::render,
-     F::one, true, false, false, nullptr},
+     F::one, true, nullptr},
     {"mov", ".mov", "anim.mov", "QuickTime video: H.264, yuv420p BT.709, index first", C::render,
-     F::one, true, false, false, nullptr},
+     F::one, true, nullptr},
     {"webm", ".webm", "anim.webm",
      "WebM video: VP9, yuv420p BT.709 (with alpha for --background transparent)", C::render, F::one,
-     true, false, false, nullptr},
+     true, nullptr},
 };
 
 }  // namespace

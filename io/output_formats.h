@@ -39,9 +39,9 @@ struct OutputFormat {
     const char* description;  // one line, for docs and --help
     OutputCommand command;
     OutputFiles files;
-    bool colors;     // writes the poses' vertex colours
-    bool uvs;        // writes texture coordinates
-    bool materials;  // writes materials / textures
+    // Writes blended frames, so a bake reads the keyframes through the window
+    // (core/key_window.h); false: writes the keyframes themselves (glTF's morph targets).
+    bool blended;
     // The writer, for bake outputs; null for render outputs (the renderer makes those).
     // Throws InputError when the options do not fit the type (no frame field, ...).
     std::unique_ptr<FrameSink> (*make_sink)(const SinkOptions& options);

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/suggest.h"
 #include "io/output_formats.h"
+#include "tests/support/fixtures.h"
 #ifdef KEYBAKE_HAS_RENDER
 #include "cli/render_options.h"
 #endif
@@ -112,6 +113,11 @@ TEST(PlanBake, EveryOutputTypeOfTheTable) {
         BakePlan plan = plan_bake(bake_flags(std::string("out/") + f.example));
         EXPECT_EQ(plan.format, &f);
         EXPECT_EQ(plan.sink.pattern.has_value(), f.files == OutputFiles::either) << f.name;
+        // The table's `blended` (what --dry-run shows a window for) is what the writer asks
+        // of the bake loop.
+        plan.sink.path = test::scratch_dir("plan_bake") + "/" + f.example;
+        plan.sink.pattern = output_pattern(f, plan.sink.path);
+        EXPECT_EQ(make_output_sink(plan.sink)->needs_positions(), f.blended) << f.name;
     }
 }
 
