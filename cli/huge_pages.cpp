@@ -30,6 +30,10 @@
 namespace {
 
 constexpr size_t kHugePage = size_t(2) << 20;
+// Fixing the mmap threshold also fixes glibc's trim threshold at its 128 KiB default: a
+// freed block at the top of the heap (a 192 KiB staging buffer, a file's 1 MiB write buffer)
+// was given back and faulted in again by the next. Freed heap up to this much is kept.
+constexpr size_t kTrimAt = size_t(64) << 20;
 
 // Blocks of a huge page or more always get their own mapping, given back when freed: glibc
 // otherwise raises that threshold as large blocks are freed and serves the next ones from
@@ -39,16 +43,20 @@ constexpr size_t kHugePage = size_t(2) << 20;
 // plugin_loader.cpp: llvmpipe's buffers stay in the heap).
 [[gnu::constructor]] void fixed_mmap_threshold() {
     mallopt(M_MMAP_THRESHOLD, int(kHugePage));
+    mallopt(M_TRIM_THRESHOLD, int(kTrimAt));
 }
 
 void* allocate(size_t size) {
     for (;;) {
         void* p = nullptr;
         if (size >= kHugePage) {
-            if (posix_memalign(&p, kHugePage, size) != 0) p = nullptr;
-            // Only whole huge pages: the tail stays in small pages, so resident memory is
-            // what is touched. Advice, never an error when the kernel declines it.
-            if (p) madvise(p, size & ~(kHugePage - 1), MADV_HUGEPAGE);
+            // Whole huge pages, the tail too: in small pages the tail of a 2.8 MB array
+            // alone costs ~200 faults at ~16 us each here (5 x 232k bake: 5 300 faults ->
+            // 1 360, 0.16-0.19 s -> 0.13-0.14 s), for up to 2 MiB more resident per block.
+            // Advice, never an error when the kernel declines it.
+            const size_t whole = (size + kHugePage - 1) & ~(kHugePage - 1);
+            if (whole >= size && posix_memalign(&p, kHugePage, whole) != 0) p = nullptr;
+            if (p) madvise(p, whole, MADV_HUGEPAGE);
         } else {
             p = std::malloc(size ? size : 1);
         }

@@ -182,12 +182,13 @@ private:
 }  // namespace
 
 std::vector<uint32_t> triangulate(const float* positions, size_t vertex_count,
-                                  const std::vector<uint32_t>& face_offsets,
-                                  const std::vector<uint32_t>& face_indices) {
+                                  std::span<const uint32_t> face_offsets,
+                                  std::span<const uint32_t> face_indices) {
     std::vector<uint32_t> out;
     if (face_offsets.size() < 2) return out;
     size_t faces = face_offsets.size() - 1;
-    if (face_indices.size() > 2 * faces) out.reserve(3 * (face_indices.size() - 2 * faces));
+    const size_t corners = face_offsets.back() - face_offsets.front();
+    if (corners > 2 * faces) out.reserve(3 * (corners - 2 * faces));
     PolygonTriangulator polygon(positions, out);
     for (size_t f = 0; f < faces; ++f) {
         const uint32_t* idx = face_indices.data() + face_offsets[f];

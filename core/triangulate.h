@@ -3,12 +3,14 @@
 // (keyframe 0) and reused for every frame, so every frame has the same triangles.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace kb {
 
 // Triangulates the CSR faces (as in Mesh: face f is face_indices[face_offsets[f] ..
-// face_offsets[f+1])) of a mesh whose positions are #V by 3 floats.
+// face_offsets[f+1])) of a mesh whose positions are #V by 3 floats. The offsets may be a run
+// of a larger mesh's (they index the whole face_indices): its faces' triangles, in order.
 //
 // * Triangles pass through; a strictly convex polygon becomes a fan from its first vertex.
 // * Any other polygon is projected onto its best-fit plane (Newell normal) and ear-clipped,
@@ -22,7 +24,7 @@ namespace kb {
 //
 // Returns 3 indices per triangle. Throws InputError for an index >= vertex_count.
 std::vector<uint32_t> triangulate(const float* positions, size_t vertex_count,
-                                  const std::vector<uint32_t>& face_offsets,
-                                  const std::vector<uint32_t>& face_indices);
+                                  std::span<const uint32_t> face_offsets,
+                                  std::span<const uint32_t> face_indices);
 
 }  // namespace kb

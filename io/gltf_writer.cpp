@@ -64,13 +64,15 @@ std::vector<uint32_t> triangulate_on(ThreadPool* pool, const float* positions, s
         return triangulate(positions, m, offsets, indices);
     std::vector<std::vector<uint32_t>> parts(runs);
     pool->run(runs, [&](size_t r) {
-        // The run's offsets as they are: they index the whole `indices`.
-        std::vector<uint32_t> run(offsets.begin() + long(faces * r / runs),
-                                  offsets.begin() + long(faces * (r + 1) / runs) + 1);
-        parts[r] = triangulate(positions, m, run, indices);
+        const size_t first = faces * r / runs, last = faces * (r + 1) / runs;
+        parts[r] =
+            triangulate(positions, m, std::span(offsets).subspan(first, last - first + 1), indices);
     });
-    std::vector<uint32_t> out = std::move(parts[0]);
-    for (size_t r = 1; r < runs; ++r) out.insert(out.end(), parts[r].begin(), parts[r].end());
+    size_t total = 0;
+    for (const std::vector<uint32_t>& part : parts) total += part.size();
+    std::vector<uint32_t> out;
+    out.reserve(total);
+    for (const std::vector<uint32_t>& part : parts) out.insert(out.end(), part.begin(), part.end());
     return out;
 }
 

@@ -55,6 +55,8 @@ TEST(HugePages, LargeBlocksStartOnAHugePageAndAreAdvisedSo) {
     if (mode.find("[madvise]") == std::string::npos && mode.find("[always]") == std::string::npos)
         GTEST_SKIP() << "transparent huge pages are off here: " << mode;
     EXPECT_EQ(smaps_field(block.get(), "THPeligible:"), 1);
+    // The tail past the last whole huge page too (the block is rounded up to one).
+    EXPECT_EQ(smaps_field(positions.data() + positions.size() - 1, "THPeligible:"), 1);
 }
 
 TEST(HugePages, SmallBlocksAndEveryFormOfNewAndDeleteWork) {
