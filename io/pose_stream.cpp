@@ -11,6 +11,7 @@
 #include <cstring>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -342,13 +343,30 @@ struct VertexDecoder {
     }
 };
 
+// Pose 0's faces, texture coordinates and materials (no positions): what a keyframe read
+// whole is compared with.
+Mesh topology_of(Mesh&& mesh) {
+    Mesh t;
+    t.face_offsets = std::move(mesh.face_offsets);
+    t.face_indices = std::move(mesh.face_indices);
+    t.uvs = std::move(mesh.uvs);
+    t.corner_uvs = std::move(mesh.corner_uvs);
+    t.materials = std::move(mesh.materials);
+    t.face_materials = std::move(mesh.face_materials);
+    return t;
+}
+
 // Reads keyframe k from its file when the window asks, extended by the vertices
 // split_corner_uvs added. A binary PLY with pose 0's header and size (checked before the
 // first frame by its face and texture coordinate bytes) has only its vertex records read;
-// any other file is read whole and compared with pose 0 again.
+// any other file is read whole and compared with pose 0 again: with pose 0's topology as
+// the load kept it when some keyframe is read that way from the start (no decoder, or a
+// pose whose bytes differ), else with pose 0's file read again the first time one is (a
+// keyframe file that changed since the load), so that a bake of binary PLY poses holds no
+// second copy of the faces.
 class FileKeySource final : public KeySource {
 public:
-    FileKeySource(std::vector<std::string> paths, Mesh first, size_t vertices,
+    FileKeySource(std::vector<std::string> paths, std::optional<Mesh> first, size_t vertices,
                   std::vector<uint32_t> split_sources, bool blend_colors,
                   std::optional<VertexDecoder> decoder)
         : paths_(std::move(paths)),
@@ -371,7 +389,7 @@ public:
         }
         Mesh mesh = read_mesh(paths_.at(k));
         resolve_textures(mesh, paths_[k], false);
-        check_same_topology(first_, vertices_, paths_[0], mesh, paths_[k]);
+        check_same_topology(first(), vertices_, paths_[0], mesh, paths_[k]);
         copy(mesh.positions, 3, positions);
         if (!blend_colors_) return;
         if (!mesh.has_colors())
@@ -381,6 +399,16 @@ public:
     }
 
 private:
+    const Mesh& first() const {
+        std::call_once(first_read_, [this] {
+            if (first_) return;
+            Mesh mesh = read_mesh(paths_[0]);
+            resolve_textures(mesh, paths_[0], false);
+            first_ = topology_of(std::move(mesh));
+        });
+        return *first_;
+    }
+
     // The split vertices copy their originals (the first m of `to`, n floats each).
     void append_split(std::span<float> to, size_t n, size_t m) const {
         float* added = to.data() + n * m;
@@ -398,7 +426,8 @@ private:
     }
 
     std::vector<std::string> paths_;
-    Mesh first_;  // pose 0's faces, texture coordinates and materials as read (no positions)
+    mutable std::optional<Mesh> first_;  // topology_of(pose 0), as read
+    mutable std::once_flag first_read_;
     size_t vertices_;
     std::vector<uint32_t> split_sources_;
     bool blend_colors_;
@@ -430,13 +459,6 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     resolve_textures(mesh, paths[0], true);
-    Mesh first;  // what the other poses are compared with
-    first.face_offsets = mesh.face_offsets;
-    first.face_indices = mesh.face_indices;
-    first.uvs = mesh.uvs;
-    first.corner_uvs = mesh.corner_uvs;
-    first.materials = mesh.materials;
-    first.face_materials = mesh.face_materials;
     const size_t m = mesh.vertex_count();
     const bool first_colors = mesh.has_colors();
 
@@ -451,7 +473,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
         try {
             Mesh other = read_mesh(paths[k]);
             resolve_textures(other, paths[k], false);
-            check_same_topology(first, m, paths[0], other, paths[k]);
+            check_same_topology(mesh, m, paths[0], other, paths[k]);
             has_colors[k] = other.has_colors();
         } catch (...) {
             errors[k] = std::current_exception();
@@ -475,14 +497,27 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
         }
     }
 
+    const bool colors_blend = all_colors && p > 1;
+    std::optional<VertexDecoder> decoder;
+    if (first_layout) decoder = VertexDecoder::make(*first_layout, colors_blend);
+    std::optional<Mesh> first;  // kept when keyframes are read whole from the start
+    if (!decoder || !whole.empty()) {
+        Mesh copy;
+        copy.face_offsets = mesh.face_offsets;
+        copy.face_indices = mesh.face_indices;
+        copy.uvs = mesh.uvs;
+        copy.corner_uvs = mesh.corner_uvs;
+        copy.materials = mesh.materials;
+        copy.face_materials = mesh.face_materials;
+        first = std::move(copy);
+    }
+
     PoseSet set;
     add_pose(set, std::move(mesh), paths[0]);
     split_corner_uvs(set);
     set.names = paths;
     set.streamed_keys = p;
-    set.streamed_colors_blend = all_colors && p > 1;
-    std::optional<VertexDecoder> decoder;
-    if (first_layout) decoder = VertexDecoder::make(*first_layout, set.streamed_colors_blend);
+    set.streamed_colors_blend = colors_blend;
     set.source = std::make_shared<FileKeySource>(paths, std::move(first), m, set.split_sources,
                                                  set.streamed_colors_blend, std::move(decoder));
     return set;

@@ -3,6 +3,7 @@
 // checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "core/error.h"
@@ -136,6 +137,40 @@ TEST(PoseStream, TheFirstDifferingPoseInOrderIsTheError) {
     const std::string a = message(load_poses), b = message(load_poses_streamed);
     EXPECT_EQ(a, b);
     EXPECT_NE(b.find(paths[2] + ": vertex count"), std::string::npos) << b;
+}
+
+// A keyframe file rewritten after the load in another layout is read whole and compared
+// with pose 0 again (read again from its file, since binary PLY poses keep no copy of the
+// faces): the same topology gives its values, another one is an error naming both files.
+TEST(PoseStream, AKeyframeRewrittenAfterTheLoadIsComparedWithPoseZeroAgain) {
+    const std::string dir = scratch_dir("stream_rewritten");
+    std::vector<std::string> paths = figure_files(dir, 5, true);
+    ThreadPool pool(2);
+    std::vector<std::string> w;
+    PoseSet held = load_poses(paths, pool, w);
+    PoseSet streamed = load_poses_streamed(paths, pool, w);
+    Mesh same;  // keyframe 3's values in test_ply's layout (int indices, uchar colours)
+    same.positions.assign(held.positions[3].begin(), held.positions[3].end());
+    same.colors.assign(held.colors[3].begin(), held.colors[3].end());
+    same.face_offsets = held.face_offsets;
+    same.face_indices = held.face_indices;
+    write_test_ply(paths[3], same);
+    Mesh other = same;  // and keyframe 2 with its last face turned around
+    std::reverse(other.face_indices.end() - 3, other.face_indices.end());
+    write_test_ply(paths[2], other);
+    std::vector<float> p(streamed.position_floats()), c(streamed.color_floats());
+    read_keyframe(streamed, 3, p, c);
+    EXPECT_EQ(0, std::memcmp(p.data(), held.positions[3].data(), p.size() * 4));
+    try {
+        read_keyframe(streamed, 2, p, c);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_EQ(m.rfind(paths[2] + ": ", 0), 0u) << m;
+        EXPECT_NE(m.find("from " + paths[0]), std::string::npos) << m;
+    }
+    read_keyframe(streamed, 4, p, c);  // untouched: its vertex records, as before
+    EXPECT_EQ(0, std::memcmp(p.data(), held.positions[4].data(), p.size() * 4));
 }
 
 }  // namespace
