@@ -14,7 +14,9 @@
 namespace kb {
 
 namespace {
-constexpr size_t kBufferSize = size_t(1) << 20;
+// Writes of this much or more go straight to the file; smaller ones are gathered to it. Small
+// enough that first touching it costs little (64 faults; 1 MiB took 256, ~4 ms on a VM).
+constexpr size_t kBufferSize = size_t(256) << 10;
 
 mode_t default_file_mode() {
     mode_t mask = umask(0);

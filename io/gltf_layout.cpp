@@ -1,6 +1,7 @@
 #include "io/gltf_layout.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -21,23 +22,28 @@ int index_type_for(uint64_t max_index, bool restart_free) {
     return kUnsignedInt;
 }
 
-// Writes integers of one component type from a generator, in blocks.
+// Writes `count` values of T from a generator, in blocks.
+template <typename T, typename Gen>
+void write_values(ViewOut& out, size_t count, Gen& next) {
+    std::vector<T> buf(std::min(count, kBlock));
+    for (size_t i = 0; i < count; i += buf.size()) {
+        const size_t n = std::min(buf.size(), count - i);
+        for (size_t j = 0; j < n; ++j) buf[j] = T(next());
+        out.write(buf.data(), n * sizeof(T));
+    }
+}
+
+// Writes integers of one component type (each fits it) from a generator, in blocks,
+// little-endian as glTF has them (on a little-endian host, as keybake's binary writers are).
 template <typename Gen>
 void write_indices(ViewOut& out, int type, size_t count, Gen next) {
-    std::vector<unsigned char> buf;
-    const size_t size = component_size(type);
-    buf.reserve(kBlock * size);
-    for (size_t i = 0; i < count; ++i) {
-        uint32_t v = next();
-        unsigned char bytes[4];
-        std::memcpy(bytes, &v, 4);
-        buf.insert(buf.end(), bytes, bytes + size);
-        if (buf.size() >= kBlock * size) {
-            out.write(buf.data(), buf.size());
-            buf.clear();
-        }
-    }
-    out.write(buf.data(), buf.size());
+    static_assert(std::endian::native == std::endian::little);
+    if (type == kUnsignedByte)
+        write_values<uint8_t>(out, count, next);
+    else if (type == kUnsignedShort)
+        write_values<uint16_t>(out, count, next);
+    else
+        write_values<uint32_t>(out, count, next);
 }
 
 // A position or normal in glTF's axes: (x, y, z) -> (x, z, -y) when the poses are Z-up.
@@ -111,6 +117,10 @@ struct Box {
 // The views' bytes, written (in blocks) as each view is added.
 
 void write_triangles(ViewOut& out, const std::vector<uint32_t>& triangles, int type) {
+    if (type == kUnsignedInt) {
+        out.write(triangles.data(), 4 * triangles.size());
+        return;
+    }
     size_t i = 0;
     write_indices(out, type, triangles.size(), [&] { return triangles[i++]; });
 }
@@ -120,8 +130,9 @@ void write_colors(ViewOut& out, std::span<const float> colors, int type) {
     const double scale = type == kUnsignedByte ? 255.0 : 65535.0;
     size_t i = 0;
     write_indices(out, type, colors.size(), [&] {
+        // x * scale is exact in double and not negative: + 0.5 and truncation is lround.
         double x = std::clamp(double(colors[i++]), 0.0, 1.0);
-        return uint32_t(std::lround(x * scale));
+        return uint32_t(x * scale + 0.5);
     });
 }
 
@@ -391,8 +402,8 @@ private:
     int add_colors() {
         std::span<const float> colors = in_.poses.colors[0];
         bool bytes = std::all_of(colors.begin(), colors.end(), [](float x) {
-            double s = double(x) * 255.0;
-            return std::fabs(s - std::round(s)) < 1e-3;
+            double s = double(x) * 255.0;  // within 1e-3 of an integer (rint: inlined)
+            return std::fabs(s - std::rint(s)) < 1e-3;
         });
         Accessor a;
         a.component = bytes ? kUnsignedByte : kUnsignedShort;
