@@ -69,7 +69,7 @@ private:
         double nx = 0, ny = 0, nz = 0;
         for (size_t i = 0; i < n; ++i) {
             const float* a = positions_ + 3 * size_t(idx[i]);
-            const float* b = positions_ + 3 * size_t(idx[(i + 1) % n]);
+            const float* b = positions_ + 3 * size_t(idx[i + 1 < n ? i + 1 : 0]);
             nx += (double(a[1]) - b[1]) * (double(a[2]) + b[2]);
             ny += (double(a[2]) - b[2]) * (double(a[0]) + b[0]);
             nz += (double(a[0]) - b[0]) * (double(a[1]) + b[1]);
@@ -110,7 +110,7 @@ private:
         size_t n = pts_.size();
         double total = 0;
         for (size_t i = 0; i < n; ++i) {
-            P2 a = pts_[(i + n - 1) % n], b = pts_[i], c = pts_[(i + 1) % n];
+            P2 a = pts_[i > 0 ? i - 1 : n - 1], b = pts_[i], c = pts_[i + 1 < n ? i + 1 : 0];
             if (!turns_left(a, b, c)) return false;
             if (n == 4) continue;
             double ex = b.x - a.x, ey = b.y - a.y, fx = c.x - b.x, fy = c.y - b.y;

@@ -224,10 +224,13 @@ private:
         const float* base = poses.positions[0].data();
         const float* normals = in_.normals.data();
         const bool z_up = options_.z_up;
-        out_.position = add_vec3({base, nullptr, z_up}, true);
-        out_.normal = add_vec3({normals, nullptr, z_up}, false);
-        out_.color = poses.has_colors() ? add_colors() : -1;
-        out_.uv = poses.has_uvs() ? add_uvs() : -1;
+        // The base mesh's attributes, written while the first keyframes are read.
+        auto base_attributes = [&] {
+            out_.position = add_vec3({base, nullptr, z_up}, true);
+            out_.normal = add_vec3({normals, nullptr, z_up}, false);
+            out_.color = poses.has_colors() ? add_colors() : -1;
+            out_.uv = poses.has_uvs() ? add_uvs() : -1;
+        };
         const size_t m = vertex_count();
         struct Extents {
             Vec3Extent position, normal;
@@ -248,7 +251,8 @@ private:
                 int p = add_vec3(position_of(key), extents[slot].position, true);
                 int n = add_vec3(normal_of(key), extents[slot].normal, false);
                 out_.targets.push_back({p, n});
-            });
+            },
+            base_attributes);
         if (in_.material_triangles)
             for (const std::vector<uint32_t>& t : *in_.material_triangles)
                 out_.material_indices.push_back(t.empty() ? -1 : add_triangle_indices(t));

@@ -37,10 +37,14 @@ public:
     // Reads keyframes 1 ... p-1 in batches of up to slots(): prepare(keyframe, slot) for each
     // keyframe of a batch, on the reading threads (in parallel, one slot each), then
     // use(keyframe, slot) for each on the calling thread in keyframe order, then the next
-    // batch. Throws what the reading throws (InputError: a pose that no longer reads, a
-    // non-finite coordinate), or what prepare and use throw.
+    // batch. `alongside`, when given, runs once on one of the reading threads while the
+    // first batch is read (before any use; alone when there is no keyframe to read): work of
+    // the calling thread's that need not wait for it. Throws what the reading throws
+    // (InputError: a pose that no longer reads, a non-finite coordinate), or what prepare,
+    // use and alongside throw.
     using Step = std::function<void(const Keyframe&, size_t slot)>;
-    virtual void run(bool normals, const Step& prepare, const Step& use) = 0;
+    virtual void run(bool normals, const Step& prepare, const Step& use,
+                     const std::function<void()>& alongside = {}) = 0;
 };
 
 // What the layout is planned from.

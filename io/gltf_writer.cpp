@@ -87,20 +87,31 @@ public:
 
     size_t slots() const override { return pool_ ? size_t(pool_->thread_count()) : 1; }
 
-    void run(bool normals, const Step& prepare, const Step& use) override {
+    void run(bool normals, const Step& prepare, const Step& use,
+             const std::function<void()>& alongside) override {
         const size_t p = poses_.keyframe_count();
         std::vector<Slot>& slots = slots_;  // kept from pass to pass, buffers and all
         slots.resize(std::min(this->slots(), std::max<size_t>(p, 2) - 1));
+        if (alongside && p < 2) alongside();
         for (size_t first = 1; first < p; first += slots.size()) {
             const size_t count = std::min(slots.size(), p - first);
             auto read_one = [&](size_t i) {
                 read(first + i, normals, slots[i]);
                 prepare(slots[i].key, i);
             };
-            if (pool_ && count > 1)
-                pool_->run(count, read_one);
-            else
+            // Task 0 of the first batch is `alongside`, so that it starts at once.
+            const size_t side = first == 1 && alongside ? 1 : 0;
+            if (pool_ && count + side > 1) {
+                pool_->run(count + side, [&](size_t i) {
+                    if (i < side)
+                        alongside();
+                    else
+                        read_one(i - side);
+                });
+            } else {
+                if (side) alongside();
                 for (size_t i = 0; i < count; ++i) read_one(i);
+            }
             for (size_t i = 0; i < count; ++i) {
                 colors_differ_ = colors_differ_ || slots[i].colors_differ;
                 use(slots[i].key, i);
