@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <system_error>
 
 #include "core/error.h"
 
@@ -49,6 +50,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
 }
 
 AtomicFile::~AtomicFile() {
+    join_sync();
     if (fd_ >= 0) close(fd_);
     if (!temp_.empty()) unlink(temp_.c_str());
 }
@@ -77,6 +79,29 @@ void AtomicFile::start_writeback() {
 #ifdef SYNC_FILE_RANGE_WRITE
     if (fd_ >= 0) sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);
 #endif
+}
+
+void AtomicFile::sync_behind() {
+    if (fd_ < 0) return;
+    if (syncing_.load(std::memory_order_acquire) || sync_error_ != 0) {
+        start_writeback();
+        return;
+    }
+    join_sync();
+    syncing_.store(true);
+    try {
+        syncer_ = std::thread([this, fd = fd_] {
+            if (fdatasync(fd) != 0) sync_error_ = errno;
+            syncing_.store(false, std::memory_order_release);
+        });
+    } catch (const std::system_error&) {  // no thread to be had: the disk is only started
+        syncing_.store(false);
+        start_writeback();
+    }
+}
+
+void AtomicFile::join_sync() {
+    if (syncer_.joinable()) syncer_.join();
 }
 
 void AtomicFile::write(const void* data, size_t size) {
@@ -148,6 +173,13 @@ void AtomicFile::copy_buffered(AtomicFile& source, size_t offset, size_t size) {
 
 void AtomicFile::commit() {
     flush();
+    // A sync_behind() error is reported here: the kernel reports a writeback error once per
+    // open file, so the fsync below might not see it again.
+    join_sync();
+    if (sync_error_ != 0) {
+        errno = sync_error_;
+        fail("fsync failed");
+    }
     if (fsync(fd_) != 0) fail("fsync failed");
     if (close(fd_) != 0) {
         fd_ = -1;

@@ -3,9 +3,11 @@
 // directory, which is flushed, fsynced and renamed over the final name on commit(). A file
 // destroyed before commit() removes its temporary, so a failed run leaves no partial file
 // and never clobbers a previous good output.
+#include <atomic>
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <thread>
 
 namespace kb {
 
@@ -26,6 +28,11 @@ public:
     // Asks the kernel to start writing the flushed bytes to disk now, without waiting, so the
     // fsync of commit() has less left to do. Advisory: never fails.
     void start_writeback();
+    // Makes the flushed bytes durable on a helper thread (fdatasync) while the caller goes
+    // on, when no such sync is running (else as start_writeback): for a large file written
+    // over a while, the disk's cache flush then overlaps the writing instead of all of it
+    // waiting in commit(). A failed sync is commit()'s error.
+    void sync_behind();
     // Flushes, fsyncs, renames into place. Throws OutputError.
     void commit();
     // Appends the first `size` bytes written to `source` (flushed first), copied by the
@@ -49,9 +56,14 @@ private:
     void copy_buffered(AtomicFile& source, size_t offset, size_t size);
     [[noreturn]] void fail(const char* what);
 
+    void join_sync();
+
     std::string path_, temp_;
     int fd_ = -1;
     std::string buffer_;
+    std::thread syncer_;                // sync_behind's, at most one at a time
+    std::atomic<bool> syncing_{false};  // set while it runs
+    int sync_error_ = 0;                // its errno when it failed (read after the join)
 };
 
 // Creates `dir` and its parents (no-op when it exists). Throws OutputError.

@@ -63,11 +63,11 @@ void Buffers::put(size_t offset, size_t length, const std::function<void(ViewOut
         throw std::logic_error("glTF writer: view planned as " + std::to_string(length) +
                                " bytes wrote " + std::to_string(out.written));
     written_ = offset + length;
-    // The disk starts on what is written while the rest is computed, so the fsync at the end
-    // has less to wait for.
+    // What is written is made durable while the rest is computed (AtomicFile::sync_behind),
+    // so the fsync at the end has little left to wait for.
     if (written_ - started_ >= kWritebackEvery) {
         file_->flush();
-        file_->start_writeback();
+        file_->sync_behind();
         started_ = written_;
     }
 }
