@@ -533,8 +533,16 @@ public:
         vertices_ = poses.vertex_count();
     }
 
+    // Every 4 MiB the cache written so far is made durable behind the bake
+    // (AtomicFile::sync_behind), so the fsync at the end has little left to wait for.
     void write_frame(const Frame& frame) override {
         cache_->write(frame.positions, vertices_ * 12);
+        unsynced_ += vertices_ * 12;
+        if (unsynced_ >= kSyncEvery) {
+            cache_->flush();
+            cache_->sync_behind();
+            unsynced_ = 0;
+        }
     }
 
     void finish() override {
@@ -547,8 +555,10 @@ public:
 
 private:
     std::string path_;
+    static constexpr size_t kSyncEvery = size_t(4) << 20;
     std::unique_ptr<AtomicFile> rest_, cache_;
     size_t vertices_ = 0;
+    size_t unsynced_ = 0;  // bytes written since the last sync_behind
     std::vector<std::string> outputs_;
 };
 
