@@ -120,7 +120,7 @@ void bench_window(const BenchOptions& options, std::vector<BenchRow>& rows) {
         ChildRun r = run_self({"bake", in, "-o", root + "/seq.pc2", "--fps", "2", "-q", "-y"},
                               root + "/run.json");
         const double bound = (7.0 * double(big_m) * 12 + double(faces) + 64.0 * (1 << 20)) * 1e-6;
-        std::snprintf(note, sizeof note, "%zuk vertices, %.0f s for 400 frames (%.0f MB PC2)",
+        std::snprintf(note, sizeof note, "%zuk vertices, %.2f s for 400 frames (%.0f MB PC2)",
                       big_m / 1000, r.seconds, double(fs::file_size(root + "/seq.pc2")) * 1e-6);
         rows.push_back({"1000 keys baked whole: peak RSS", r.peak_mb, "MB", bound,
                         "(w+4)m12+faces+64MiB", 0, note});
