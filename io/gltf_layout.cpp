@@ -224,12 +224,19 @@ private:
         const float* base = poses.positions[0].data();
         const float* normals = in_.normals.data();
         const bool z_up = options_.z_up;
-        // The base mesh's attributes, written while the first keyframes are read.
-        auto base_attributes = [&] {
+        // The base mesh, written while the first keyframes are read: its attributes, then
+        // its indices (static too, and early in the file, so that they reach the disk
+        // behind the bake rather than in its closing fsync).
+        auto base_mesh = [&] {
             out_.position = add_vec3({base, nullptr, z_up}, true);
             out_.normal = add_vec3({normals, nullptr, z_up}, false);
             out_.color = poses.has_colors() ? add_colors() : -1;
             out_.uv = poses.has_uvs() ? add_uvs() : -1;
+            if (in_.material_triangles)
+                for (const std::vector<uint32_t>& t : *in_.material_triangles)
+                    out_.material_indices.push_back(t.empty() ? -1 : add_triangle_indices(t));
+            else
+                out_.indices = add_triangle_indices(in_.triangles);
         };
         const size_t m = vertex_count();
         struct Extents {
@@ -252,12 +259,7 @@ private:
                 int n = add_vec3(normal_of(key), extents[slot].normal, false);
                 out_.targets.push_back({p, n});
             },
-            base_attributes);
-        if (in_.material_triangles)
-            for (const std::vector<uint32_t>& t : *in_.material_triangles)
-                out_.material_indices.push_back(t.empty() ? -1 : add_triangle_indices(t));
-        else
-            out_.indices = add_triangle_indices(in_.triangles);
+            base_mesh);
     }
 
     // The grid over every keyframe's box: a first pass over the keyframes, which keeps
