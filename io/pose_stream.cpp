@@ -345,14 +345,14 @@ struct VertexDecoder {
 
 // Pose 0's faces, texture coordinates and materials (no positions): what a keyframe read
 // whole is compared with.
-Mesh topology_of(Mesh&& mesh) {
+Mesh topology_of(const Mesh& mesh) {
     Mesh t;
-    t.face_offsets = std::move(mesh.face_offsets);
-    t.face_indices = std::move(mesh.face_indices);
-    t.uvs = std::move(mesh.uvs);
-    t.corner_uvs = std::move(mesh.corner_uvs);
-    t.materials = std::move(mesh.materials);
-    t.face_materials = std::move(mesh.face_materials);
+    t.face_offsets = mesh.face_offsets;
+    t.face_indices = mesh.face_indices;
+    t.uvs = mesh.uvs;
+    t.corner_uvs = mesh.corner_uvs;
+    t.materials = mesh.materials;
+    t.face_materials = mesh.face_materials;
     return t;
 }
 
@@ -404,7 +404,7 @@ private:
             if (first_) return;
             Mesh mesh = read_mesh(paths_[0]);
             resolve_textures(mesh, paths_[0], false);
-            first_ = topology_of(std::move(mesh));
+            first_ = topology_of(mesh);
         });
         return *first_;
     }
@@ -501,16 +501,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     std::optional<VertexDecoder> decoder;
     if (first_layout) decoder = VertexDecoder::make(*first_layout, colors_blend);
     std::optional<Mesh> first;  // kept when keyframes are read whole from the start
-    if (!decoder || !whole.empty()) {
-        Mesh copy;
-        copy.face_offsets = mesh.face_offsets;
-        copy.face_indices = mesh.face_indices;
-        copy.uvs = mesh.uvs;
-        copy.corner_uvs = mesh.corner_uvs;
-        copy.materials = mesh.materials;
-        copy.face_materials = mesh.face_materials;
-        first = std::move(copy);
-    }
+    if (!decoder || !whole.empty()) first = topology_of(mesh);
 
     PoseSet set;
     add_pose(set, std::move(mesh), paths[0]);
