@@ -61,12 +61,17 @@ void AtomicFile::fail(const char* what) {
 }
 
 void AtomicFile::write_all(const char* p, size_t left) {
+    unsynced_ += left;
     while (left > 0) {
         ssize_t n = ::write(fd_, p, left);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) fail("write failed");
         p += n;
         left -= size_t(n);
+    }
+    if (sync_every_ > 0 && unsynced_ >= sync_every_) {
+        unsynced_ = 0;
+        sync_behind();
     }
 }
 
@@ -172,9 +177,10 @@ void AtomicFile::copy_buffered(AtomicFile& source, size_t offset, size_t size) {
 }
 
 void AtomicFile::commit() {
+    sync_every_ = 0;  // the fsync below makes the rest durable
     flush();
-    // A sync_behind() error is reported here: the kernel reports a writeback error once per
-    // open file, so the fsync below might not see it again.
+    // A background sync's error is reported here: the kernel reports a writeback error once
+    // per open file, so the fsync below might not see it again.
     join_sync();
     if (sync_error_ != 0) {
         errno = sync_error_;

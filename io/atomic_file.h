@@ -28,11 +28,12 @@ public:
     // Asks the kernel to start writing the flushed bytes to disk now, without waiting, so the
     // fsync of commit() has less left to do. Advisory: never fails.
     void start_writeback();
-    // Makes the flushed bytes durable on a helper thread (fdatasync) while the caller goes
-    // on, when no such sync is running (else as start_writeback): for a large file written
-    // over a while, the disk's cache flush then overlaps the writing instead of all of it
-    // waiting in commit(). A failed sync is commit()'s error.
-    void sync_behind();
+    // From now on, each time another `bytes` have been handed to the kernel, makes what is
+    // there durable on a helper thread (fdatasync) while the writer goes on, when no such
+    // sync is running (else as start_writeback): for a large file written over a while,
+    // the disk's cache flush then overlaps the writing instead of all of it waiting in
+    // commit(). A failed sync is commit()'s error. 0: never (the default).
+    void sync_every(size_t bytes) { sync_every_ = bytes; }
     // Flushes, fsyncs, renames into place. Throws OutputError.
     void commit();
     // Appends the first `size` bytes written to `source` (flushed first), copied by the
@@ -56,14 +57,16 @@ private:
     void copy_buffered(AtomicFile& source, size_t offset, size_t size);
     [[noreturn]] void fail(const char* what);
 
+    void sync_behind();
     void join_sync();
 
     std::string path_, temp_;
     int fd_ = -1;
     std::string buffer_;
-    std::thread syncer_;                // sync_behind's, at most one at a time
-    std::atomic<bool> syncing_{false};  // set while it runs
-    int sync_error_ = 0;                // its errno when it failed (read after the join)
+    size_t sync_every_ = 0, unsynced_ = 0;  // sync_every(), and bytes written since
+    std::thread syncer_;                    // sync_behind's, at most one at a time
+    std::atomic<bool> syncing_{false};      // set while it runs
+    int sync_error_ = 0;                    // its errno when it failed (read after the join)
 };
 
 // Creates `dir` and its parents (no-op when it exists). Throws OutputError.

@@ -51,8 +51,12 @@ int Buffers::add_accessor(Accessor a) {
 
 namespace {
 const char kZeros[4] = {0, 0, 0, 0};
-constexpr size_t kWritebackEvery = size_t(4) << 20;
 }  // namespace
+
+void Buffers::stream_to(AtomicFile& file) {
+    file_ = &file;
+    file.sync_every(size_t(4) << 20);
+}
 
 void Buffers::put(size_t offset, size_t length, const std::function<void(ViewOut&)>& write) {
     if (!file_) throw std::logic_error("glTF writer: a buffer view added before stream_to()");
@@ -63,13 +67,6 @@ void Buffers::put(size_t offset, size_t length, const std::function<void(ViewOut
         throw std::logic_error("glTF writer: view planned as " + std::to_string(length) +
                                " bytes wrote " + std::to_string(out.written));
     written_ = offset + length;
-    // What is written is made durable while the rest is computed (AtomicFile::sync_behind),
-    // so the fsync at the end has little left to wait for.
-    if (written_ - started_ >= kWritebackEvery) {
-        file_->flush();
-        file_->sync_behind();
-        started_ = written_;
-    }
 }
 
 void Buffers::finish() {

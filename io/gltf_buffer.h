@@ -74,7 +74,9 @@ struct Accessor {
 class Buffers {
 public:
     // Where buffer 0 goes; set before the first view is added.
-    void stream_to(AtomicFile& file) { file_ = &file; }
+    // What is written is made durable every 4 MiB while the rest is computed
+    // (AtomicFile::sync_every), so the fsync at the end has little left to wait for.
+    void stream_to(AtomicFile& file);
     // A view of buffer 0 of `length` bytes, which `write` produces now. Throws
     // std::logic_error when it writes other than `length` bytes, or without stream_to().
     int add_view(size_t length, int target, int stride, const std::function<void(ViewOut&)>& write);
@@ -96,7 +98,6 @@ private:
 
     AtomicFile* file_ = nullptr;
     size_t written_ = 0;  // bytes of buffer 0 in file_
-    size_t started_ = 0;  // of those, the bytes whose writeback was started
     std::vector<View> views_;
     std::vector<Accessor> accessors_;
     size_t length_ = 0;

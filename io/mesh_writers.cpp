@@ -520,6 +520,8 @@ public:
             .write(*rest_, poses.positions[0].data(),
                    poses.has_colors() ? poses.colors[0].data() : nullptr);
         cache_ = std::make_unique<AtomicFile>(path_);
+        // Made durable every 4 MiB behind the bake, so the fsync at the end has little left.
+        cache_->sync_every(size_t(4) << 20);
         char header[32] = "POINTCACHE2";  // 12 bytes with its NUL
         int32_t version = 1, points = int32_t(poses.vertex_count()),
                 samples = int32_t(context.range.count());
@@ -533,16 +535,8 @@ public:
         vertices_ = poses.vertex_count();
     }
 
-    // Every 4 MiB the cache written so far is made durable behind the bake
-    // (AtomicFile::sync_behind), so the fsync at the end has little left to wait for.
     void write_frame(const Frame& frame) override {
         cache_->write(frame.positions, vertices_ * 12);
-        unsynced_ += vertices_ * 12;
-        if (unsynced_ >= kSyncEvery) {
-            cache_->flush();
-            cache_->sync_behind();
-            unsynced_ = 0;
-        }
     }
 
     void finish() override {
@@ -555,10 +549,8 @@ public:
 
 private:
     std::string path_;
-    static constexpr size_t kSyncEvery = size_t(4) << 20;
     std::unique_ptr<AtomicFile> rest_, cache_;
     size_t vertices_ = 0;
-    size_t unsynced_ = 0;  // bytes written since the last sync_behind
     std::vector<std::string> outputs_;
 };
 

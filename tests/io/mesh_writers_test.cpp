@@ -201,29 +201,28 @@ TEST(AtomicFile, NothingAppearsUntilCommitAndAbandonLeavesNoTrace) {
     EXPECT_EQ(fs::file_size(dir + "/deep/er/out.bin"), (3u << 20) + 1);
 }
 
-// sync_behind() while the file is written (one sync at a time on its helper thread, the
-// disk merely started while one runs): the committed bytes are the written ones, and a file
+// sync_every() while the file is written (one sync at a time on its helper thread, the disk
+// merely started while one runs): the committed bytes are the written ones, and a file
 // abandoned with a sync in flight leaves no temporary.
-TEST(AtomicFile, SyncBehindWhileWritingKeepsTheBytesAndTheGuarantees) {
+TEST(AtomicFile, SyncEveryWhileWritingKeepsTheBytesAndTheGuarantees) {
     std::string dir = test::scratch_dir("atomic_sync");
     std::string expected;
     {
         AtomicFile f(dir + "/out.bin");
+        f.sync_every(size_t(1) << 18);
         for (int i = 0; i < 40; ++i) {
             std::string block(size_t(1) << 18, char('a' + i % 26));
             f.write(block);
             expected += block;
-            f.flush();
-            f.sync_behind();
         }
         f.commit();
     }
     EXPECT_EQ(test::read_file(dir + "/out.bin"), expected);
     {
         AtomicFile f(dir + "/abandoned.bin");
+        f.sync_every(1);
         f.write(expected);
         f.flush();
-        f.sync_behind();
     }  // destroyed without commit, maybe while its sync runs
     EXPECT_FALSE(fs::exists(dir + "/abandoned.bin"));
     EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
