@@ -61,6 +61,7 @@ std::unique_ptr<KeyWindow::Slot> KeyWindow::take_slot() {
         spare_.pop_back();
         return s;
     }
+    ++slots_made_;
     auto s = std::make_unique<Slot>();
     s->positions.resize(poses_.position_floats());
     s->colors.resize(poses_.color_floats());
@@ -127,8 +128,6 @@ void KeyWindow::enter(int64_t f, const std::vector<KeyWeight>& weights) {
         if (held_[k]) drop(k);
         done_[k] = true;
     }
-    // Only one read ahead is kept spare: the slots beyond it are freed.
-    if (spare_.size() > 1) spare_.resize(1);
     for (const KeyWeight& kw : weights) {
         const size_t k = kw.key;
         if (k >= held_.size()) throw std::out_of_range("KeyWindow: keyframe out of range");

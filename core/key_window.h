@@ -44,6 +44,11 @@ public:
     size_t reads() const { return reads_; }        // keyframes read so far (pose 0 is not)
     size_t peak() const { return peak_; }          // most keyframes held at once, pose 0 too
     size_t resident() const { return resident_; }  // keyframes held now, pose 0 too
+    // Keyframe arrays allocated so far. A dropped keyframe's arrays are kept for the next
+    // read, never freed and allocated again: in a heap that keeps what is freed (the
+    // renderer's, render/plugin_loader.cpp) a new 2.4 MB block per segment grew a 60-key
+    // render slice by 120 MB against 10 keys. At most the window, flat in the key count.
+    size_t slots_made() const { return slots_made_; }
 
 private:
     struct Slot {
@@ -62,13 +67,13 @@ private:
     std::vector<std::unique_ptr<Slot>> slots_;  // per keyframe; null: not held
     std::vector<bool> held_;                    // per keyframe (pose 0 has no slot)
     std::vector<bool> done_;                    // per keyframe: read and dropped, or never used
-    std::vector<std::unique_ptr<Slot>> spare_;  // dropped slots, reused
+    std::vector<std::unique_ptr<Slot>> spare_;  // dropped slots, reused (never freed)
     std::vector<size_t> by_first_, by_last_;    // the used keyframes in order of first, last use
     size_t next_first_ = 0, next_last_ = 0;     // positions in them
     int64_t frame_ = -1;                        // the frame entered last
     std::optional<size_t> ahead_;               // the keyframe the worker is reading
     std::unique_ptr<Slot> ahead_slot_;
-    size_t reads_ = 0, peak_ = 0, resident_ = 0;
+    size_t reads_ = 0, peak_ = 0, resident_ = 0, slots_made_ = 0;
     WorkerThread worker_;  // last: destroyed (joined) before the slots it may be filling
 };
 

@@ -141,6 +141,27 @@ TEST(KeyWindow, DropsAfterTheLastUseAndReadsTheNextAhead) {
     EXPECT_LE(w.peak(), 3u);
 }
 
+// A long sequence allocates keyframe arrays for the window only, once: the dropped ones
+// are reused, for every scheme with a bounded support.
+TEST(KeyWindow, ReusesTheArraysOfDroppedKeyframes) {
+    const size_t p = 40, m = 8;
+    PoseSet held = random_poses(p, m, false);
+    ThreadPool pool(1);
+    Timeline tl = make_timeline(p, 0, {}, 30);
+    for (Scheme scheme : all_schemes()) {
+        if (scheme == Scheme::bezier) continue;  // every keyframe at once: nothing is dropped
+        PoseSet streamed = stream_from_memory(held);
+        auto backend = make_cpu_backend(streamed, pool);
+        BakeContext context{streamed, tl, scheme, {0, tl.frame_count()}};
+        KeyWindow w(streamed, *backend, key_uses(context));
+        for (int64_t f = 0; f < tl.frame_count(); ++f)
+            w.enter(f, scheme_weights(scheme, tl.key_times, tl.frame_time(f)));
+        const std::string name = scheme_name(scheme);
+        EXPECT_EQ(w.reads(), p - 1) << name;
+        EXPECT_LE(w.slots_made(), scheme_support(scheme, p) + 1) << name;
+    }
+}
+
 // A read that fails (a pose file that changed) is the bake's error, not a crash.
 TEST(KeyWindow, AReadErrorIsTheBakesError) {
     struct Failing final : KeySource {

@@ -7,6 +7,7 @@ tests/python/blender_addon_test.sh runs it (KEYBAKE_PYTHONPATH: the module's fol
 
 import json
 import os
+import shutil
 import struct
 import sys
 import tempfile
@@ -94,8 +95,7 @@ def compare(obj, expected, tolerance, what):
                              f"keybake.bake (worst {worst:.2e})")
 
 
-def main():
-    tmp = tempfile.mkdtemp(prefix="keybake_blender_")
+def main(tmp):
     bpy.ops.preferences.addon_install(filepath=addon_file)
     bpy.ops.preferences.addon_enable(module="keybake_blender")
     check(hasattr(bpy.ops.keybake, "bake") and hasattr(bpy.context.scene, "keybake"),
@@ -164,10 +164,13 @@ def main():
         check("odd_pose" in str(e) and "faces differ" in str(e), f"a pose with other faces is refused: {e}")
 
 
+scratch = tempfile.mkdtemp(prefix="keybake_blender_")
 try:
-    main()
+    main(scratch)
 except Exception:
     traceback.print_exc()
     failures.append("exception")
+finally:
+    shutil.rmtree(scratch, ignore_errors=True)
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)
