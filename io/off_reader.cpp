@@ -103,12 +103,12 @@ struct AsciiOff {
             for (;;) {
                 c.skip_blanks();
                 if (c.at_line_end()) break;
-                std::string_view tok = c.peek_token();
+                const char* at = c.p;
                 if (n == 16) fail("vertex", i, "too many values on the line");
                 if (!c.take_double(vals[n], n < 3))
                     fail("vertex", i,
                          "expected a " + std::string(n < 3 ? "finite " : "") + "number, found " +
-                             quoted(tok));
+                             quoted(c.token_at(at)));
                 ++n;
             }
             bool ok =
@@ -154,9 +154,9 @@ struct AsciiOff {
             if (c.at_end())
                 fail("face", f,
                      "truncated: the file ends, the header declares " + str(fcount) + " faces");
-            std::string_view tok = c.peek_token();
             int64_t n;
-            if (!c.take_int(n)) fail("face", f, "expected a vertex count, found " + quoted(tok));
+            if (!c.take_int(n))
+                fail("face", f, "expected a vertex count, found " + quoted(c.peek_token()));
             if (n < 3)
                 fail("face", f, "has " + std::to_string(n) + " vertices, a face needs at least 3");
             if (uint64_t(n) > vcount)
@@ -174,14 +174,14 @@ struct AsciiOff {
                     fail("face", f,
                          "the line ends after " + std::to_string(k) + " of " + std::to_string(n) +
                              " vertex indices");
-                tok = c.peek_token();
+                const char* at = c.p;
                 int64_t v;
                 if (!c.take_int(v))
-                    fail("face", f, "expected a vertex index, found " + quoted(tok));
+                    fail("face", f, "expected a vertex index, found " + quoted(c.token_at(at)));
                 if (v < 0 || uint64_t(v) >= vcount)
                     fail("face", f,
-                         "vertex index " + std::string(tok) + " out of range (" + str(vcount) +
-                             " vertices)");
+                         "vertex index " + std::string(c.token_at(at)) + " out of range (" +
+                             str(vcount) + " vertices)");
                 m.face_indices.push_back(uint32_t(v));
             }
             m.face_offsets.push_back(uint32_t(m.face_indices.size()));
@@ -189,10 +189,11 @@ struct AsciiOff {
             for (int k = 0;; ++k) {
                 c.skip_blanks();
                 if (c.at_line_end()) break;
-                tok = c.peek_token();
+                const char* at = c.p;
                 double v;
                 if (k == 4 || !c.take_double(v, false))
-                    fail("face", f, "unexpected " + quoted(tok) + " after the vertex indices");
+                    fail("face", f,
+                         "unexpected " + quoted(c.token_at(at)) + " after the vertex indices");
             }
         }
         c.skip_space();

@@ -379,23 +379,26 @@ struct AsciiSource {
     int64_t read_int(Type t, const Property& p) {
         value_start(p);
         int64_t v;
-        std::string_view tok = c.peek_token();
+        const char* at = c.p;
         if (!c.take_int(v))
-            fail("property " + quoted(p.name) + ": expected an integer, found " + quoted(tok));
+            fail("property " + quoted(p.name) + ": expected an integer, found " +
+                 quoted(c.token_at(at)));
         if (v < type_min(t) || v > type_max(t))
-            fail("property " + quoted(p.name) + ": " + std::string(tok) + " does not fit " +
-                 type_name(t));
+            fail("property " + quoted(p.name) + ": " + std::string(c.token_at(at)) +
+                 " does not fit " + type_name(t));
         return v;
     }
     double read_real(Type t, const Property& p) {
         if (is_integer(t)) return double(read_int(t, p));
         value_start(p);
         double v;
-        std::string_view tok = c.peek_token();
+        const char* at = c.p;
         if (!c.take_double(v))
-            fail("property " + quoted(p.name) + ": expected a finite number, found " + quoted(tok));
+            fail("property " + quoted(p.name) + ": expected a finite number, found " +
+                 quoted(c.token_at(at)));
         if (t == Type::f32 && std::fabs(v) > FLT_MAX)
-            fail("property " + quoted(p.name) + ": " + std::string(tok) + " does not fit float");
+            fail("property " + quoted(p.name) + ": " + std::string(c.token_at(at)) +
+                 " does not fit float");
         return v;
     }
     void skip_value(Type t, const Property& p) {
@@ -405,9 +408,10 @@ struct AsciiSource {
         }
         value_start(p);
         double v;
-        std::string_view tok = c.peek_token();
+        const char* at = c.p;
         if (!c.take_double(v, false))
-            fail("property " + quoted(p.name) + ": expected a number, found " + quoted(tok));
+            fail("property " + quoted(p.name) + ": expected a number, found " +
+                 quoted(c.token_at(at)));
     }
     void skip(const Property& p) {
         if (!p.list) return skip_value(p.type, p);

@@ -66,10 +66,13 @@ struct Cursor {
         }
     }
     // The token that starts at p (up to a blank, a line end or a comment). Does not advance.
-    std::string_view peek_token() const {
-        const char* q = p;
-        while (q != end && !is_space(*q) && !(hash_comments && *q == '#')) ++q;
-        return {p, size_t(q - p)};
+    std::string_view peek_token() const { return token_at(p); }
+    // The token that starts at q, a place this cursor has been: the readers keep where a
+    // value started and find its token only for an error message.
+    std::string_view token_at(const char* q) const {
+        const char* e = q;
+        while (e != end && !is_space(*e) && !(hash_comments && *e == '#')) ++e;
+        return {q, size_t(e - q)};
     }
     std::string_view take_token() {
         std::string_view t = peek_token();
@@ -83,6 +86,21 @@ struct Cursor {
 
     // Parses a decimal integer token at p (optional sign). On success advances past it.
     bool take_int(int64_t& v) {
+        // Up to 18 digits cannot overflow: read them here, longer ones by from_chars.
+        {
+            const char* q = p;
+            const bool negative = q != end && *q == '-';
+            if (q != end && (*q == '-' || *q == '+')) ++q;
+            const char* digits = q;
+            uint64_t u = 0;
+            while (q != end && unsigned(*q - '0') < 10 && q - digits < 18)
+                u = u * 10 + unsigned(*q++ - '0');
+            if (q != digits && ends_token(q)) {
+                v = negative ? -int64_t(u) : int64_t(u);
+                p = q;
+                return true;
+            }
+        }
         const char* q = p;
         if (q != end && *q == '+' && q + 1 != end && *(q + 1) != '-' && *(q + 1) != '+') ++q;
         auto r = std::from_chars(q, end, v);
@@ -94,6 +112,7 @@ struct Cursor {
     // and (unless `finite_only` is false) on nan and inf; a number too small for a double
     // reads as 0. On success advances past it.
     bool take_double(double& v, bool finite_only = true) {
+        if (take_short_decimal(v)) return true;
         const char* q = p;
         if (q != end && *q == '+' && q + 1 != end && *(q + 1) != '-' && *(q + 1) != '+') ++q;
         auto r = std::from_chars(q, end, v, std::chars_format::general);
@@ -104,6 +123,57 @@ struct Cursor {
             return false;
         }
         p = r.ptr;
+        return true;
+    }
+
+    // The common token, "-0.0096398", "0.80012727" or "-8.154553e-06": at most 15
+    // significant digits and a small exponent. Its digits u are exact in a double, and so is
+    // the power of ten (up to 1e22), so u * 10^e or u / 10^-e rounds once, correctly: the same
+    // double as from_chars (Clinger's fast path). Anything else is left to from_chars. On
+    // success advances past the token.
+    bool take_short_decimal(double& v) {
+        static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                            1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+        const char* q = p;
+        const bool negative = q != end && *q == '-';
+        if (q != end && (*q == '-' || *q == '+')) ++q;
+        uint64_t u = 0;
+        int digits = 0, exponent = 0;
+        const char* start = q;
+        while (q != end && unsigned(*q - '0') < 10) {
+            if (u != 0 || *q != '0') ++digits;  // leading zeros are not significant
+            u = u * 10 + unsigned(*q++ - '0');
+            if (digits > 15) return false;
+        }
+        const bool int_digits = q != start;
+        bool frac_digits = false;
+        if (q != end && *q == '.') {
+            const char* f = ++q;
+            while (q != end && unsigned(*q - '0') < 10) {
+                if (u != 0 || *q != '0') ++digits;
+                u = u * 10 + unsigned(*q++ - '0');
+                --exponent;
+                if (digits > 15) return false;
+            }
+            frac_digits = q != f;
+        }
+        if (!int_digits && !frac_digits) return false;
+        if (q != end && (*q == 'e' || *q == 'E')) {
+            ++q;
+            const bool negative_exp = q != end && *q == '-';
+            if (q != end && (*q == '-' || *q == '+')) ++q;
+            const char* e = q;
+            int x = 0;
+            while (q != end && unsigned(*q - '0') < 10 && q - e < 4) x = x * 10 + (*q++ - '0');
+            if (q == e) return false;
+            exponent += negative_exp ? -x : x;
+        }
+        if (!ends_token(q) || exponent < -22 || exponent > 22) return false;
+        double d = double(u);
+        d = exponent < 0 ? d / kPow10[-exponent] : d * kPow10[exponent];
+        v = negative ? -d : d;
+        p = q;
         return true;
     }
 
