@@ -202,20 +202,57 @@ struct FaceBytes {
     std::string uvs;  // the texture coordinate fields of each vertex record, in order
 };
 
-// The texture coordinate fields of every vertex record, read in chunks of records.
-bool uv_bytes(int fd, const PlyLayout& layout, std::string& out) {
-    out.clear();
+// This thread's second buffer (scratch's is the file chunk): the texture coordinates
+// gathered from a chunk of records.
+char* gather_scratch(size_t n) {
+    thread_local std::unique_ptr<char[]> buffer;
+    thread_local size_t size = 0;
+    if (n > size) {
+        buffer.reset(new char[n]);
+        size = n;
+    }
+    return buffer.get();
+}
+
+// Copies one field of `size` bytes (a PLY scalar: 1, 2, 4 or 8) with a fixed-size copy.
+inline char* copy_field(char* to, const char* from, uint32_t size) {
+    switch (size) {
+        case 8:
+            std::memcpy(to, from, 8);
+            break;
+        case 4:
+            std::memcpy(to, from, 4);
+            break;
+        case 2:
+            std::memcpy(to, from, 2);
+            break;
+        default:
+            std::memcpy(to, from, size);
+            break;
+    }
+    return to + size;
+}
+
+// The texture coordinate fields of every vertex record, in order, handed to `take(bytes,
+// n)` a chunk of records at a time; false when the file is shorter than its layout says
+// or `take` returns false (it stops there).
+template <class Take>
+bool uv_chunks(int fd, const PlyLayout& layout, Take&& take) {
     if (layout.uv_fields.empty()) return true;
     const size_t stride = size_t(layout.vertex_stride);
+    size_t uv_size = 0;
+    for (const auto& field : layout.uv_fields) uv_size += field.second;
     const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
-    std::string chunk;
+    char* chunk = scratch(per_chunk * stride);
+    char* gathered = gather_scratch(per_chunk * uv_size);
     for (uint64_t v = 0; v < layout.vertex_count; v += per_chunk) {
         const size_t n = size_t(std::min<uint64_t>(per_chunk, layout.vertex_count - v));
-        chunk.resize(n * stride);
-        if (!read_at(fd, chunk.data(), chunk.size(), layout.vertices_at + v * stride)) return false;
+        if (!read_at(fd, chunk, n * stride, layout.vertices_at + v * stride)) return false;
+        char* to = gathered;
         for (size_t i = 0; i < n; ++i)
             for (const auto& [at, size] : layout.uv_fields)
-                out.append(chunk.data() + i * stride + at, size);
+                to = copy_field(to, chunk + i * stride + at, size);
+        if (!take(gathered, n * uv_size)) return false;
     }
     return true;
 }
@@ -227,7 +264,11 @@ std::optional<FaceBytes> face_bytes(const std::string& path) {
     const size_t size = size_t(layout->size - layout->faces_at);
     FaceBytes f{*layout, std::unique_ptr<char[]>(new char[size]), size, {}};
     if (!read_at(file.fd, f.bytes.get(), size, layout->faces_at)) return std::nullopt;
-    if (!uv_bytes(file.fd, *layout, f.uvs)) return std::nullopt;
+    if (!uv_chunks(file.fd, *layout, [&](const char* uvs, size_t n) {
+            f.uvs.append(uvs, n);
+            return true;
+        }))
+        return std::nullopt;
     return f;
 }
 
@@ -247,8 +288,15 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
         if (!read_at(file.fd, chunk, n, layout->faces_at + at)) return false;
         if (std::memcmp(chunk, first.bytes.get() + at, n) != 0) return false;
     }
-    std::string uvs;
-    return uv_bytes(file.fd, *layout, uvs) && uvs == first.uvs;
+    size_t at = 0;  // compared chunk by chunk, as they are read
+    return uv_chunks(file.fd, *layout,
+                     [&](const char* uvs, size_t n) {
+                         const bool same = n <= first.uvs.size() - at &&
+                                           std::memcmp(uvs, first.uvs.data() + at, n) == 0;
+                         at += n;
+                         return same;
+                     }) &&
+           at == first.uvs.size();
 }
 
 // How to take positions (and colours) straight out of the vertex records of a binary PLY

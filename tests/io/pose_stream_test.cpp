@@ -173,5 +173,59 @@ TEST(PoseStream, AKeyframeRewrittenAfterTheLoadIsComparedWithPoseZeroAgain) {
     EXPECT_EQ(0, std::memcmp(p.data(), held.positions[4].data(), p.size() * 4));
 }
 
+// Texture coordinates are compared chunk by chunk as the vertex records are read (4 MiB at
+// a time): a pose whose UVs differ only past the first chunk is still the error, naming the
+// vertex, and equal ones load with pose 0's UVs.
+TEST(PoseStream, TextureCoordinatesAreComparedPastTheFirstChunk) {
+    const std::string dir = scratch_dir("stream_uv_chunks");
+    const int n = 230000;  // x y z s t: 20-byte records, 209 715 to a chunk
+    const int late = 220000;
+    auto write = [&](const std::string& path, float z, bool shift) {
+        std::string body;
+        body.reserve(size_t(n) * 20 + size_t(n - 2) * 13);
+        auto put = [&](const void* v, size_t bytes) {
+            body.append(static_cast<const char*>(v), bytes);
+        };
+        for (int i = 0; i < n; ++i) {
+            float v[5] = {float(i % 480), float(i / 480), z * float(i % 7), float(i % 480) / 480,
+                          float(i / 480) / 480 + (shift && i == late ? 0.125f : 0.0f)};
+            put(v, sizeof v);
+        }
+        for (int i = 0; i + 2 < n; i += 3) {
+            unsigned char c = 3;
+            int f[3] = {i, i + 1, i + 2};
+            put(&c, 1);
+            put(f, sizeof f);
+        }
+        write_file(path, "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                             std::to_string(n) +
+                             "\nproperty float x\nproperty float y\nproperty float z\n"
+                             "property float s\nproperty float t\nelement face " +
+                             std::to_string(n / 3) +
+                             "\nproperty list uchar int vertex_indices\nend_header\n" + body);
+    };
+    std::vector<std::string> paths;
+    for (int k = 0; k < 4; ++k) {
+        paths.push_back(dir + "/uv_" + std::to_string(k) + ".ply");
+        write(paths.back(), 0.1f * float(k + 1), false);
+    }
+    ThreadPool pool(2);
+    std::vector<std::string> w;
+    PoseSet streamed = load_poses_streamed(paths, pool, w);
+    ASSERT_EQ(streamed.uvs.size(), size_t(2 * n));
+    EXPECT_EQ(streamed.uvs[2 * late + 1], float(late / 480) / 480);
+    write(paths[2], 0.3f, true);
+    try {
+        load_poses_streamed(paths, pool, w);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_EQ(m.rfind(paths[2] + ": ", 0), 0u) << m;
+        EXPECT_NE(m.find("texture coordinates of vertex " + std::to_string(late)),
+                  std::string::npos)
+            << m;
+    }
+}
+
 }  // namespace
 }  // namespace kb::test
