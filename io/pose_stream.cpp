@@ -36,16 +36,17 @@ struct Fd {
     Fd& operator=(const Fd&) = delete;
 };
 
-// This thread's read buffer of at least `n` bytes, reused from call to call: a fresh one
-// each time would be zero-filled and page-faulted in again for every file.
-char* scratch(size_t n) {
-    thread_local std::unique_ptr<char[]> buffer;
-    thread_local size_t size = 0;
-    if (n > size) {
-        buffer.reset(new char[n]);
-        size = n;
+// This thread's buffer number `which` of at least `n` bytes, reused from call to call: a
+// fresh one each time would be zero-filled and page-faulted in again for every file.
+// Buffer 0 holds what is read from a file, buffer 1 what is gathered from it.
+char* scratch(size_t n, int which = 0) {
+    thread_local std::unique_ptr<char[]> buffer[2];
+    thread_local size_t size[2] = {0, 0};
+    if (n > size[which]) {
+        buffer[which].reset(new char[n]);
+        size[which] = n;
     }
-    return buffer.get();
+    return buffer[which].get();
 }
 
 // Reads [offset, offset + n) completely, or returns false.
@@ -202,18 +203,6 @@ struct FaceBytes {
     std::string uvs;  // the texture coordinate fields of each vertex record, in order
 };
 
-// This thread's second buffer (scratch's is the file chunk): the texture coordinates
-// gathered from a chunk of records.
-char* gather_scratch(size_t n) {
-    thread_local std::unique_ptr<char[]> buffer;
-    thread_local size_t size = 0;
-    if (n > size) {
-        buffer.reset(new char[n]);
-        size = n;
-    }
-    return buffer.get();
-}
-
 // Copies one field of `size` bytes (a PLY scalar: 1, 2, 4 or 8) with a fixed-size copy.
 inline char* copy_field(char* to, const char* from, uint32_t size) {
     switch (size) {
@@ -244,7 +233,7 @@ bool uv_chunks(int fd, const PlyLayout& layout, Take&& take) {
     for (const auto& field : layout.uv_fields) uv_size += field.second;
     const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
     char* chunk = scratch(per_chunk * stride);
-    char* gathered = gather_scratch(per_chunk * uv_size);
+    char* gathered = scratch(per_chunk * uv_size, 1);
     for (uint64_t v = 0; v < layout.vertex_count; v += per_chunk) {
         const size_t n = size_t(std::min<uint64_t>(per_chunk, layout.vertex_count - v));
         if (!read_at(fd, chunk, n * stride, layout.vertices_at + v * stride)) return false;
