@@ -39,6 +39,19 @@ void expect_same_keyframes(const std::vector<std::string>& paths) {
     }
 }
 
+// The message of the InputError `load` (load_poses or load_poses_streamed) throws for
+// `paths`, or "no error".
+template <class Load>
+std::string load_error(Load load, const std::vector<std::string>& paths, ThreadPool& pool) {
+    try {
+        std::vector<std::string> warnings;
+        load(paths, pool, warnings);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
 std::vector<std::string> figure_files(const std::string& dir, int keys, bool colors) {
     FigureOptions o;
     o.keyframes = keys;
@@ -125,15 +138,7 @@ TEST(PoseStream, TheFirstDifferingPoseInOrderIsTheError) {
     other.face_indices = {0, 1, 2};
     write_test_ply(paths[4], other);
     write_test_ply(paths[2], other);
-    auto message = [&](auto load) {
-        try {
-            std::vector<std::string> warnings;
-            load(paths, pool, warnings);
-        } catch (const InputError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
+    auto message = [&](auto load) { return load_error(load, paths, pool); };
     const std::string a = message(load_poses), b = message(load_poses_streamed);
     EXPECT_EQ(a, b);
     EXPECT_NE(b.find(paths[2] + ": vertex count"), std::string::npos) << b;
@@ -225,6 +230,81 @@ TEST(PoseStream, TextureCoordinatesAreComparedPastTheFirstChunk) {
                   std::string::npos)
             << m;
     }
+}
+
+// ASCII PLY poses (x y z s t and uchar colours) are checked line by line against pose 0's
+// text: the same keyframes as load_poses, and each difference load_poses' error for it.
+TEST(PoseStream, AsciiPlyPosesAreCheckedAsLoadPosesChecksThem) {
+    const std::string dir = scratch_dir("stream_ascii");
+    const int n = 400;
+    auto write = [&](const std::string& path, int k, const std::string& odd = {}, int at = -1) {
+        std::string body;
+        char line[160];
+        for (int i = 0; i < n; ++i) {
+            std::snprintf(line, sizeof line, "%g %.7f -%g %.6f %g %d %d %d\r\n", 0.01 * i + 0.1 * k,
+                          0.5 + 0.001 * i * k, 1e-5 * i, (i % 20) / 20.0, (i / 20) / 20.0, i % 256,
+                          (3 * i) % 256, 255);
+            body += i == at ? odd : line;
+        }
+        for (int i = 0; i + 21 < n; i += 2) {
+            std::snprintf(line, sizeof line, "4 %d %d %d %d\r\n", i, i + 1, i + 21, i + 20);
+            body += line;
+        }
+        write_file(path, "ply\r\nformat ascii 1.0\r\nelement vertex " + std::to_string(n) +
+                             "\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\n"
+                             "property float s\r\nproperty float t\r\nproperty uchar red\r\n"
+                             "property uchar green\r\nproperty uchar blue\r\nelement face " +
+                             std::to_string((n - 21 + 1) / 2) +
+                             "\r\nproperty list uchar int vertex_indices\r\nend_header\r\n" + body);
+    };
+    std::vector<std::string> paths;
+    for (int k = 0; k < 6; ++k) {
+        paths.push_back(dir + "/a" + std::to_string(k) + ".ply");
+        write(paths.back(), k);
+    }
+    expect_same_keyframes(paths);
+
+    ThreadPool pool(2);
+    auto message = [&](auto load) { return load_error(load, paths, pool); };
+    // Each line replaces vertex 77's of pose 4: some load (the same values in other text),
+    // the others are errors, load_poses' own.
+    const struct {
+        const char* line;
+        const char* error;  // in the message; null: loads
+    } cases[] = {
+        {"0.77 0.5 -0.00077 0.850000 0.15 77 231 255\r\n", nullptr},
+        {"0.77 0.5 -0.00077 0.85 0.15 77 231 255\r\n", nullptr},  // UV text differs, not value
+        {"0.77 0.5 -0.00077 0.850000 0.15 77 231 +255\r\n", nullptr},
+        {"0.77 0.5 -0.00077 0.850000 0.25 77 231 255\r\n", "texture coordinates of vertex 77"},
+        {"0.77 nan -0.00077 0.850000 0.15 77 231 255\r\n", "finite"},
+        {"0.77 1e39 -0.00077 0.850000 0.15 77 231 255\r\n", "does not fit float"},
+        {"0.77 0.5 -0.00077 0.850000 0.15 77 231 256\r\n", "does not fit"},
+        {"0.77 0.5 -0.00077 0.850000 0.15 77 231\r\n", "the line ends"},
+        {"0.77 0.5 -0.00077 0.850000 0.15 77 231 255 9\r\n", "after the last property"},
+    };
+    for (const auto& c : cases) {
+        write(paths[4], 4, c.line, 77);
+        const std::string held = message(load_poses), streamed = message(load_poses_streamed);
+        EXPECT_EQ(held, streamed) << c.line;
+        if (c.error) {
+            EXPECT_EQ(streamed.rfind(paths[4] + ": ", 0), 0u) << streamed;
+            EXPECT_NE(streamed.find(c.error), std::string::npos) << c.line << streamed;
+        } else {
+            EXPECT_EQ(streamed, "no error") << c.line;
+        }
+    }
+    // A face turned around in a late pose, and one cut short.
+    write(paths[4], 4);
+    std::string text = read_file(paths[5]);
+    const size_t last = text.rfind("4 ");
+    write_file(paths[5], text.substr(0, last) + "4 358 359 379 378\r\n");
+    EXPECT_EQ(message(load_poses), message(load_poses_streamed));
+    EXPECT_NE(message(load_poses_streamed).find(paths[5] + ": face 189 differs"), std::string::npos)
+        << message(load_poses_streamed);
+    write_file(paths[5], text.substr(0, last));
+    EXPECT_EQ(message(load_poses), message(load_poses_streamed));
+    EXPECT_NE(message(load_poses_streamed).find("truncated"), std::string::npos)
+        << message(load_poses_streamed);
 }
 
 }  // namespace
