@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <random>
 
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -305,6 +306,54 @@ TEST(PoseStream, AsciiPlyPosesAreCheckedAsLoadPosesChecksThem) {
     EXPECT_EQ(message(load_poses), message(load_poses_streamed));
     EXPECT_NE(message(load_poses_streamed).find("truncated"), std::string::npos)
         << message(load_poses_streamed);
+}
+
+// Random edits of an ASCII pose (bytes changed, inserted, removed): the streamed check and
+// load_poses agree on every one, error or not, message for message.
+TEST(PoseStream, AsciiEditsGiveLoadPosesVerdict) {
+    const std::string dir = scratch_dir("stream_ascii_edits");
+    std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 12\nproperty float x\n"
+        "property float y\nproperty float z\nproperty float s\nproperty float t\n"
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "element face 5\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int i = 0; i < 12; ++i)
+        text += std::to_string(0.25 * i) + " -" + std::to_string(i % 3) + " 1e-3 0." +
+                std::to_string(i) + " 0.5 " + std::to_string(20 * i) + " 7 255\n";
+    text += "3 0 1 2\n4 1 2 3 4\n3 5 6 7\n3 8 9 10\n3 9 10 11\n";
+    std::vector<std::string> paths = {dir + "/p0.ply", dir + "/p1.ply", dir + "/p2.ply"};
+    write_file(paths[0], text);
+    write_file(paths[2], text);
+    ThreadPool pool(2);
+    std::mt19937 rng(5);
+    const std::string alphabet = " \t\r\n0123456789.-+eE#xn";
+    int errors = 0;
+    for (int n = 0; n < 400; ++n) {
+        std::string edited = text;
+        const size_t body = edited.find("end_header\n") + 11;
+        for (int e = 0, edits = 1 + int(rng() % 3); e < edits; ++e) {
+            const size_t at = body + rng() % (edited.size() - body);
+            const char c = alphabet[rng() % alphabet.size()];
+            switch (rng() % 3) {
+                case 0:
+                    edited[at] = c;
+                    break;
+                case 1:
+                    edited.insert(edited.begin() + long(at), c);
+                    break;
+                default:
+                    edited.erase(at, 1);
+                    break;
+            }
+        }
+        write_file(paths[1], edited);
+        const std::string held = load_error(load_poses, paths, pool);
+        EXPECT_EQ(held, load_error(load_poses_streamed, paths, pool)) << edited;
+        errors += held != "no error";
+        if (HasFailure()) return;
+    }
+    EXPECT_GT(errors, 100);  // the edits reach both verdicts
+    EXPECT_LT(errors, 390);
 }
 
 }  // namespace
