@@ -63,8 +63,9 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
 // an ASCII PLY whose header is pose 0's has its vertex lines scanned (each value a plain
 // number that io/ply_reader.cpp reads, its texture coordinates pose 0's text) and the rest,
 // from the first face line on, compared with pose 0's bytes; any other pose (another
-// format, another header, other bytes) is read whole and compared as load_poses compares it. A difference is the InputError load_poses gives for the first such
-// pose in order, before anything is written.
+// format, another header, other bytes) is read whole and compared as load_poses compares it. A
+// difference is the InputError load_poses gives for the first such pose in order, before anything
+// is written.
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings);
 
