@@ -19,6 +19,7 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "io/ascii_ply_lines.h"
 #include "io/inputs.h"
 #include "io/mesh_reader.h"
 #include "io/paths.h"
@@ -81,12 +82,6 @@ struct PlyLayout {
     std::vector<Field> vertex_fields;
     bool little_endian = false;
 };
-
-// The property names the PLY reader takes for texture coordinates (io/ply_reader.cpp).
-bool is_uv_name(const std::string& n) {
-    return n == "s" || n == "u" || n == "texture_u" || n == "texture_s" || n == "t" || n == "v" ||
-           n == "texture_v" || n == "texture_t";
-}
 
 int ply_type_size(const std::string& t) {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
@@ -185,7 +180,7 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
                 int size = ply_type_size(type);
                 if (size == 0 || stride > 65536) return std::nullopt;
                 words >> name;
-                if (is_uv_name(name)) uvs.emplace_back(uint32_t(stride), uint32_t(size));
+                if (is_ply_uv_name(name)) uvs.emplace_back(uint32_t(stride), uint32_t(size));
                 fields.push_back({name, type, uint32_t(stride)});
                 stride += uint64_t(size);
             }
@@ -290,146 +285,6 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
            at == first.uvs.size();
 }
 
-// An ASCII PLY whose check can go line by line: "format ascii 1.0", the vertex element
-// first with scalar properties only, then the face element. Its body is the vertex lines,
-// one record each, then everything from the first face line to the end (the tail).
-struct AsciiPly {
-    struct Prop {
-        bool real;  // float or double; else an integer type in [lo, hi]
-        int64_t lo, hi;
-        bool uv;  // a texture coordinate (io/ply_reader.cpp's names)
-    };
-    std::string header;  // through the newline after end_header
-    uint64_t vertex_count = 0;
-    std::vector<Prop> props;
-};
-
-// The layout of the ASCII PLY in `file`, or nothing when it is not such a file.
-std::optional<AsciiPly> ascii_ply_layout(std::string_view file) {
-    size_t end = file.find("\nend_header");
-    if (!file.starts_with("ply") || end == std::string::npos) return std::nullopt;
-    end = file.find('\n', end + 1);
-    if (end == std::string::npos) return std::nullopt;
-    AsciiPly ply;
-    ply.header.assign(file.substr(0, end + 1));
-    std::istringstream lines(ply.header);
-    std::string line;
-    int element = 0;  // 1: vertex, 2: face, 3: after them
-    bool ascii = false;
-    while (std::getline(lines, line)) {
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        std::istringstream words(line);
-        std::string w, a, b;
-        words >> w >> a >> b;
-        if (w == "format") {
-            ascii = a == "ascii" && b == "1.0";
-        } else if (w == "element") {
-            ++element;
-            if ((element == 1 && a != "vertex") || (element == 2 && a != "face"))
-                return std::nullopt;
-            if (element == 1) {
-                auto r = std::from_chars(b.data(), b.data() + b.size(), ply.vertex_count);
-                if (r.ec != std::errc() || r.ptr != b.data() + b.size()) return std::nullopt;
-            }
-        } else if (w == "property" && element == 1) {
-            static const struct {
-                const char* name;
-                int64_t lo, hi;
-            } ints[] = {{"char", -128, 127},
-                        {"int8", -128, 127},
-                        {"uchar", 0, 255},
-                        {"uint8", 0, 255},
-                        {"short", -32768, 32767},
-                        {"int16", -32768, 32767},
-                        {"ushort", 0, 65535},
-                        {"uint16", 0, 65535},
-                        {"int", INT32_MIN, INT32_MAX},
-                        {"int32", INT32_MIN, INT32_MAX},
-                        {"uint", 0, UINT32_MAX},
-                        {"uint32", 0, UINT32_MAX}};
-            AsciiPly::Prop prop{false, 0, 0, is_uv_name(b)};
-            if (a == "float" || a == "float32" || a == "double" || a == "float64") {
-                prop.real = true;
-            } else {
-                bool known = false;
-                for (const auto& t : ints)
-                    if (a == t.name) prop.lo = t.lo, prop.hi = t.hi, known = true;
-                if (!known) return std::nullopt;  // a list, or a type left to the reader
-            }
-            ply.props.push_back(prop);
-        }
-    }
-    if (!ascii || element < 2 || ply.props.empty()) return std::nullopt;
-    return ply;
-}
-
-// Takes a plain number token at p for `prop` and advances past it: an integer type's
-// decimal digits (at most 9) in its range, or a float's [sign] digits [. digits]
-// [e [sign] 1-2 digits] below 1e30 in magnitude. io/ply_reader.cpp reads every such token
-// (finite, in range); anything else is left to it (false). The text ends in a '\0'.
-[[gnu::always_inline]] inline bool take_plain_number(const char*& p, const AsciiPly::Prop& prop) {
-    auto digit = [](char c) { return unsigned(c - '0') < 10; };
-    auto ends = [](char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r'; };
-    const char* q = p;
-    const bool negative = *q == '-';
-    q += *q == '-' || *q == '+';
-    const char* digits = q;
-    while (*q == '0') ++q;
-    const char* significant = q;
-    while (digit(*q)) ++q;
-    const int whole = int(q - digits);
-    if (!prop.real) {
-        if (whole == 0 || whole > 9 || !ends(*q)) return false;
-        int64_t value = 0;
-        for (const char* d = digits; d != q; ++d) value = value * 10 + (*d - '0');
-        if (negative) value = -value;
-        if (value < prop.lo || value > prop.hi) return false;
-        p = q;
-        return true;
-    }
-    int magnitude = int(q - significant);  // digits before the point, leading zeros aside
-    bool any = whole > 0;
-    if (*q == '.') {
-        const char* f = ++q;
-        while (digit(*q)) ++q;
-        any = any || q != f;
-    }
-    if (!any) return false;
-    if (*q == 'e' || *q == 'E') {
-        ++q;
-        const bool negative_exp = *q == '-';
-        q += *q == '-' || *q == '+';
-        if (!digit(*q)) return false;
-        int exponent = *q++ - '0';
-        if (digit(*q)) exponent = exponent * 10 + (*q++ - '0');
-        if (digit(*q)) return false;
-        magnitude += negative_exp ? -exponent : exponent;
-    }
-    if (!ends(*q) || magnitude > 30) return false;
-    p = q;
-    return true;
-}
-
-// Walks the vertex lines from p: each exactly the properties' plain numbers (blanks between,
-// a '\r' before the '\n' allowed), handing each texture coordinate token to `uv(from, to)`.
-// Returns where the tail starts, or null when a line is not so or `uv` says no. The text
-// ends in a '\0'.
-template <class Uv>
-const char* take_vertex_lines(const char* p, const AsciiPly& ply, Uv&& uv) {
-    for (uint64_t v = 0; v < ply.vertex_count; ++v) {
-        for (const AsciiPly::Prop& prop : ply.props) {
-            while (*p == ' ' || *p == '\t') ++p;
-            const char* token = p;
-            if (!take_plain_number(p, prop)) return nullptr;
-            if (prop.uv && !uv(token, p)) return nullptr;
-        }
-        while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
-        if (*p != '\n') return nullptr;
-        ++p;
-    }
-    return p;
-}
-
 // Pose 0 as an ASCII PLY taken line by line: its layout, its texture coordinate tokens
 // (each followed by a blank) and its tail, what the other poses' are compared with.
 struct AsciiFirst {
@@ -441,39 +296,87 @@ bool is_ply_path(const std::string& path) {
     return lower_extension(path) == ".ply";
 }
 
-// The whole file at `path`, a '\0' after it, or nothing. Its own buffer, freed after the
-// check (as read_mesh's is): one kept per thread would stay for the whole bake.
-struct WholeFile {
-    std::unique_ptr<char[]> bytes;
-    std::string_view text;
-};
-std::optional<WholeFile> read_whole(const std::string& path) {
-    Fd file(path);
-    struct stat st;
-    if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
-    const size_t size = size_t(st.st_size);
-    WholeFile whole{std::unique_ptr<char[]>(new char[size + 1]), {}};
-    if (!read_at(file.fd, whole.bytes.get(), size, 0)) return std::nullopt;
-    whole.bytes[size] = '\0';
-    whole.text = std::string_view(whole.bytes.get(), size);
-    return whole;
-}
+// Whole files read into buffers that the checks of one load share: a fresh buffer for each
+// file would be page-faulted in and zero-filled again, and one kept per thread would stay
+// for the whole bake. Each file is followed by kPadding zero bytes (take_vertex_lines reads
+// 64-byte blocks).
+class FileBuffers {
+public:
+    static constexpr size_t kPadding = 64;
+    struct Buffer {
+        std::unique_ptr<char[]> bytes;
+        size_t capacity = 0;
+    };
+    // A file's text in a buffer of the pool, handed back when it goes.
+    class Text {
+    public:
+        Text(FileBuffers& pool, Buffer buffer, size_t size)
+            : pool_(pool), buffer_(std::move(buffer)), size_(size) {}
+        ~Text() { pool_.give_back(std::move(buffer_)); }
+        Text(const Text&) = delete;
+        Text& operator=(const Text&) = delete;
+        std::string_view view() const { return {buffer_.bytes.get(), size_}; }
 
-std::optional<AsciiFirst> ascii_first(const std::string& path) {
+    private:
+        FileBuffers& pool_;
+        Buffer buffer_;
+        size_t size_;
+    };
+
+    // The file at `path`, or nothing.
+    std::optional<Text> read(const std::string& path) {
+        Fd file(path);
+        struct stat st;
+        if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+        const size_t size = size_t(st.st_size);
+        Buffer b = take(size + kPadding);
+        if (!read_at(file.fd, b.bytes.get(), size, 0)) {
+            give_back(std::move(b));
+            return std::nullopt;
+        }
+        std::memset(b.bytes.get() + size, 0, kPadding);
+        return std::optional<Text>(std::in_place, *this, std::move(b), size);
+    }
+
+    // Frees the buffers handed back.
+    void release() {
+        std::lock_guard<std::mutex> lock(mutex_);
+        free_.clear();
+    }
+
+private:
+    Buffer take(size_t n) {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (!free_.empty()) {
+                Buffer b = std::move(free_.back());
+                free_.pop_back();
+                if (b.capacity >= n) return b;
+            }
+        }
+        return Buffer{std::unique_ptr<char[]>(new char[n]), n};
+    }
+    void give_back(Buffer b) {
+        if (!b.bytes) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        free_.push_back(std::move(b));
+    }
+
+    std::mutex mutex_;
+    std::vector<Buffer> free_;
+};
+
+std::optional<AsciiFirst> ascii_first(const std::string& path, FileBuffers& buffers) {
     if (!is_ply_path(path)) return std::nullopt;
-    std::optional<WholeFile> whole = read_whole(path);
+    std::optional<FileBuffers::Text> whole = buffers.read(path);
     if (!whole) return std::nullopt;
-    const std::string_view* file = &whole->text;
-    std::optional<AsciiPly> ply = ascii_ply_layout(*file);
+    const std::string_view file = whole->view();
+    std::optional<AsciiPly> ply = ascii_ply_layout(file);
     if (!ply) return std::nullopt;
     AsciiFirst first{std::move(*ply), {}, {}};
-    const char* end = file->data() + file->size();
-    const char* tail = take_vertex_lines(file->data() + first.ply.header.size(), first.ply,
-                                         [&](const char* from, const char* to) {
-                                             first.uv_tokens.append(from, to);
-                                             first.uv_tokens += ' ';
-                                             return true;
-                                         });
+    const char* end = file.data() + file.size();
+    UvText uv = UvText::collect(first.uv_tokens);
+    const char* tail = take_vertex_lines(file.data() + first.ply.header.size(), end, first.ply, uv);
     if (!tail) return std::nullopt;
     first.tail.assign(tail, end);
     return first;
@@ -483,25 +386,15 @@ std::optional<AsciiFirst> ascii_first(const std::string& path) {
 // numbers with pose 0's texture coordinate tokens, and pose 0's tail byte for byte: its
 // counts, faces, texture coordinates, materials and colour properties are pose 0's, and
 // every vertex value reads (its positions are read when it enters the window).
-bool same_ascii_ply(const std::string& path, const AsciiFirst& first) {
+bool same_ascii_ply(const std::string& path, const AsciiFirst& first, FileBuffers& buffers) {
     if (!is_ply_path(path)) return false;
-    std::optional<WholeFile> whole = read_whole(path);
-    if (!whole || !whole->text.starts_with(first.ply.header)) return false;
-    const std::string_view* file = &whole->text;
-    const char* end = file->data() + file->size();
-    size_t at = 0;  // in first.uv_tokens
-    const char* tail = take_vertex_lines(file->data() + first.ply.header.size(), first.ply,
-                                         [&](const char* from, const char* to) {
-                                             const size_t n = size_t(to - from);
-                                             if (n + 1 > first.uv_tokens.size() - at) return false;
-                                             const char* ref = first.uv_tokens.data() + at;
-                                             for (size_t i = 0; i < n; ++i)
-                                                 if (from[i] != ref[i]) return false;
-                                             if (ref[n] != ' ') return false;
-                                             at += n + 1;
-                                             return true;
-                                         });
-    return tail && at == first.uv_tokens.size() && size_t(end - tail) == first.tail.size() &&
+    std::optional<FileBuffers::Text> whole = buffers.read(path);
+    if (!whole || !whole->view().starts_with(first.ply.header)) return false;
+    const std::string_view file = whole->view();
+    const char* end = file.data() + file.size();
+    UvText uv = UvText::compare(first.uv_tokens);
+    const char* tail = take_vertex_lines(file.data() + first.ply.header.size(), end, first.ply, uv);
+    return tail && uv.complete() && size_t(end - tail) == first.tail.size() &&
            std::memcmp(tail, first.tail.data(), first.tail.size()) == 0;
 }
 
@@ -698,7 +591,8 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     // every other pose's face bytes are compared with them, one file per thread.
     std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
     std::optional<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY lines
-    if (!first_faces && p > 1) first_ascii = ascii_first(paths[0]);
+    FileBuffers buffers;                    // for ASCII poses, freed after the check
+    if (!first_faces && p > 1) first_ascii = ascii_first(paths[0], buffers);
     Mesh mesh;
     std::exception_ptr first_error;
     std::vector<char> same_bytes(p, 0);
@@ -708,11 +602,12 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
                 mesh = read_mesh(paths[0]);
             else
                 same_bytes[k] = (first_faces && same_face_bytes(paths[k], *first_faces)) ||
-                                (first_ascii && same_ascii_ply(paths[k], *first_ascii));
+                                (first_ascii && same_ascii_ply(paths[k], *first_ascii, buffers));
         } catch (...) {
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }
     });
+    buffers.release();
     if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     // Texture files resolve against each pose's folder: a pose elsewhere is compared whole.

@@ -1,0 +1,353 @@
+// The vertex lines of an ASCII PLY checked without building a mesh: a token at a time, or
+// (SSE2) 64 bytes at a time with the lines those blocks do not settle taken a token at a time.
+#include "io/ascii_ply_lines.h"
+
+#include <bit>
+#include <charconv>
+#include <sstream>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+namespace kb {
+
+bool is_ply_uv_name(const std::string& n) {
+    return n == "s" || n == "u" || n == "texture_u" || n == "texture_s" || n == "t" || n == "v" ||
+           n == "texture_v" || n == "texture_t";
+}
+
+std::optional<AsciiPly> ascii_ply_layout(std::string_view file) {
+    size_t end = file.find("\nend_header");
+    if (!file.starts_with("ply") || end == std::string::npos) return std::nullopt;
+    end = file.find('\n', end + 1);
+    if (end == std::string::npos) return std::nullopt;
+    AsciiPly ply;
+    ply.header.assign(file.substr(0, end + 1));
+    std::istringstream lines(ply.header);
+    std::string line;
+    int element = 0;  // 1: vertex, 2: face, 3: after them
+    bool ascii = false;
+    while (std::getline(lines, line)) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        std::istringstream words(line);
+        std::string w, a, b;
+        words >> w >> a >> b;
+        if (w == "format") {
+            ascii = a == "ascii" && b == "1.0";
+        } else if (w == "element") {
+            ++element;
+            if ((element == 1 && a != "vertex") || (element == 2 && a != "face"))
+                return std::nullopt;
+            if (element == 1) {
+                auto r = std::from_chars(b.data(), b.data() + b.size(), ply.vertex_count);
+                if (r.ec != std::errc() || r.ptr != b.data() + b.size()) return std::nullopt;
+            }
+        } else if (w == "property" && element == 1) {
+            static const struct {
+                const char* name;
+                int64_t lo, hi;
+            } ints[] = {{"char", -128, 127},
+                        {"int8", -128, 127},
+                        {"uchar", 0, 255},
+                        {"uint8", 0, 255},
+                        {"short", -32768, 32767},
+                        {"int16", -32768, 32767},
+                        {"ushort", 0, 65535},
+                        {"uint16", 0, 65535},
+                        {"int", INT32_MIN, INT32_MAX},
+                        {"int32", INT32_MIN, INT32_MAX},
+                        {"uint", 0, UINT32_MAX},
+                        {"uint32", 0, UINT32_MAX}};
+            AsciiPly::Prop prop{false, 0, 0, is_ply_uv_name(b)};
+            if (a == "float" || a == "float32" || a == "double" || a == "float64") {
+                prop.real = true;
+            } else {
+                bool known = false;
+                for (const auto& t : ints)
+                    if (a == t.name) prop.lo = t.lo, prop.hi = t.hi, known = true;
+                if (!known) return std::nullopt;  // a list, or a type left to the reader
+            }
+            ply.props.push_back(prop);
+        }
+    }
+    if (!ascii || element < 2 || ply.props.empty()) return std::nullopt;
+    // Blockwise: real values only, the texture coordinates last on the line.
+    size_t uvs = 0;
+    bool trailing = true;
+    for (const AsciiPly::Prop& prop : ply.props) {
+        if (prop.uv)
+            ++uvs;
+        else if (uvs > 0)
+            trailing = false;
+        if (!prop.real) trailing = false;
+    }
+    ply.blockwise = trailing;
+    return ply;
+}
+
+namespace {
+
+thread_local uint64_t lines_by_token = 0;
+
+// Takes a plain number token at p for `prop` and advances past it: an integer type's
+// decimal digits (at most 9) in its range, or a float's [sign] digits [. digits]
+// [e [sign] 1-2 digits] below 1e30 in magnitude. io/ply_reader.cpp reads every such token
+// (finite, in range); anything else is left to it (false). The text ends in a '\0'.
+[[gnu::always_inline]] inline bool take_plain_number(const char*& p, const AsciiPly::Prop& prop) {
+    auto digit = [](char c) { return unsigned(c - '0') < 10; };
+    auto ends = [](char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r'; };
+    const char* q = p;
+    const bool negative = *q == '-';
+    q += *q == '-' || *q == '+';
+    const char* digits = q;
+    while (*q == '0') ++q;
+    const char* significant = q;
+    while (digit(*q)) ++q;
+    const int whole = int(q - digits);
+    if (!prop.real) {
+        if (whole == 0 || whole > 9 || !ends(*q)) return false;
+        int64_t value = 0;
+        for (const char* d = digits; d != q; ++d) value = value * 10 + (*d - '0');
+        if (negative) value = -value;
+        if (value < prop.lo || value > prop.hi) return false;
+        p = q;
+        return true;
+    }
+    int magnitude = int(q - significant);  // digits before the point, leading zeros aside
+    bool any = whole > 0;
+    if (*q == '.') {
+        const char* f = ++q;
+        while (digit(*q)) ++q;
+        any = any || q != f;
+    }
+    if (!any) return false;
+    if (*q == 'e' || *q == 'E') {
+        ++q;
+        const bool negative_exp = *q == '-';
+        q += *q == '-' || *q == '+';
+        if (!digit(*q)) return false;
+        int exponent = *q++ - '0';
+        if (digit(*q)) exponent = exponent * 10 + (*q++ - '0');
+        if (digit(*q)) return false;
+        magnitude += negative_exp ? -exponent : exponent;
+    }
+    if (!ends(*q) || magnitude > 30) return false;
+    p = q;
+    return true;
+}
+
+// One vertex line from p, a token at a time: where the next line starts, or null. With
+// `uv_tokens`, each texture coordinate token goes to `uv`.
+template <bool uv_tokens>
+[[gnu::always_inline]] inline const char* take_line(const char* p, const AsciiPly& ply,
+                                                    UvText& uv) {
+    for (const AsciiPly::Prop& prop : ply.props) {
+        while (*p == ' ' || *p == '\t') ++p;
+        const char* token = p;
+        if (!take_plain_number(p, prop)) return nullptr;
+        if (uv_tokens && prop.uv && !uv.take_token(token, size_t(p - token))) return nullptr;
+    }
+    while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
+    if (*p != '\n') return nullptr;
+    return p + 1;
+}
+
+#if defined(__SSE2__)
+
+// The bytes of one 64-byte block by class, bit i for byte i.
+struct Classes {
+    uint64_t digit = 0, minus = 0, dot = 0, blank = 0, cr = 0, nl = 0;
+};
+
+inline Classes classify_sse2(const char* q) {
+    Classes c;
+    const __m128i zero = _mm_set1_epi8('0'), nine = _mm_set1_epi8(9);
+    for (int i = 0; i < 4; ++i) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16 * i));
+        const __m128i d = _mm_sub_epi8(v, zero);
+        auto bits = [i](__m128i m) { return uint64_t(uint16_t(_mm_movemask_epi8(m))) << (16 * i); };
+        c.digit |= bits(_mm_cmpeq_epi8(_mm_min_epu8(d, nine), d));
+        c.minus |= bits(_mm_cmpeq_epi8(v, _mm_set1_epi8('-')));
+        c.dot |= bits(_mm_cmpeq_epi8(v, _mm_set1_epi8('.')));
+        c.blank |= bits(_mm_or_si128(_mm_cmpeq_epi8(v, _mm_set1_epi8(' ')),
+                                     _mm_cmpeq_epi8(v, _mm_set1_epi8('\t'))));
+        c.cr |= bits(_mm_cmpeq_epi8(v, _mm_set1_epi8('\r')));
+        c.nl |= bits(_mm_cmpeq_epi8(v, _mm_set1_epi8('\n')));
+    }
+    return c;
+}
+
+[[gnu::target("avx2"), gnu::always_inline]] inline uint64_t mask32(int shift, __m256i m) {
+    return uint64_t(uint32_t(_mm256_movemask_epi8(m))) << shift;
+}
+
+[[gnu::target("avx2")]] inline Classes classify_avx2(const char* q) {
+    Classes c;
+    const __m256i zero = _mm256_set1_epi8('0'), nine = _mm256_set1_epi8(9);
+    for (int i = 0; i < 2; ++i) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 32 * i));
+        const __m256i d = _mm256_sub_epi8(v, zero);
+        const int shift = 32 * i;
+        c.digit |= mask32(shift, _mm256_cmpeq_epi8(_mm256_min_epu8(d, nine), d));
+        c.minus |= mask32(shift, _mm256_cmpeq_epi8(v, _mm256_set1_epi8('-')));
+        c.dot |= mask32(shift, _mm256_cmpeq_epi8(v, _mm256_set1_epi8('.')));
+        c.blank |= mask32(shift, _mm256_or_si256(_mm256_cmpeq_epi8(v, _mm256_set1_epi8(' ')),
+                                                 _mm256_cmpeq_epi8(v, _mm256_set1_epi8('\t'))));
+        c.cr |= mask32(shift, _mm256_cmpeq_epi8(v, _mm256_set1_epi8('\r')));
+        c.nl |= mask32(shift, _mm256_cmpeq_epi8(v, _mm256_set1_epi8('\n')));
+    }
+    return c;
+}
+
+// Bits [from, to] of a 64-bit mask, 0 <= from <= to <= 63.
+inline uint64_t bit_range(unsigned from, unsigned to) {
+    const uint64_t upto = to == 63 ? ~uint64_t(0) : (uint64_t(2) << to) - 1;
+    return upto & ~((uint64_t(1) << from) - 1);
+}
+
+// Where a vertex line's texture coordinates start, found backwards from its '\n' at `nl`
+// over `uvs` tokens (the line holds at least that many).
+inline const char* uv_start_before(const char* nl, size_t uvs) {
+    const char* e = nl;
+    for (size_t k = 0; k < uvs; ++k) {
+        while (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r') --e;
+        while (e[-1] != ' ' && e[-1] != '\t' && e[-1] != '\n') --e;
+    }
+    return e;
+}
+
+// The bit of the n-th highest set bit of `mask` (n >= 1, mask has at least n).
+inline unsigned nth_highest(uint64_t mask, size_t n) {
+    for (; n > 1; --n) mask &= ~(uint64_t(1) << (63 - std::countl_zero(mask)));
+    return unsigned(63 - std::countl_zero(mask));
+}
+
+// The blockwise walk. A block's bytes are classified, and a byte is marked bad when it breaks
+// the shape of [-]digits[.digits] tokens between blanks (at least one digit; one '.'; a '-'
+// only first, followed by a digit or '.'; no run of 16 digits, so no whole part over 1e30; a
+// '\r' only before the '\n'). A line with no bad byte and the declared number of tokens holds
+// only numbers the reader takes (a subset of take_plain_number's); any other line is taken a
+// token at a time, which decides it. The texture coordinates, the last properties, are the
+// line from the first one's token start (the uvs-th last) through the '\n'.
+template <Classes (*classify)(const char*)>
+inline const char* blockwise(const char* p, const char* end, const AsciiPly& ply, UvText& uv) {
+    const uint64_t want = ply.vertex_count;
+    if (want == 0) return p;
+    const size_t tokens_per_line = ply.props.size();
+    size_t uvs = 0;
+    for (const AsciiPly::Prop& prop : ply.props) uvs += prop.uv;
+    // Each mask's last bit in the previous block (the byte before p ends the header's line).
+    uint64_t last_sep = 1, last_sep_minus = 1, last_minus = 0, last_cr = 0, last_lone_dot = 0;
+    uint64_t last_dot = 0, last_token = 0;
+    bool fraction_carry = false;
+    const char* line = p;  // where the current line starts
+    bool line_bad = false;
+    size_t line_tokens = 0;
+    uint64_t before_starts = 0;  // the current line's token starts in the previous block
+    uint64_t lines = 0;
+    for (const char* q = p; q < end; q += 64) {
+        const Classes c = classify(q);
+        const uint64_t sep = c.blank | c.nl, token = c.digit | c.minus | c.dot;
+        auto before = [](uint64_t mask, uint64_t last) { return (mask << 1) | last; };
+        // A '.' with no digit before it, which then needs one after it.
+        const uint64_t lone_dot = c.dot & before(sep | c.minus, last_sep_minus);
+        // The first byte after each '.' and its digits: the digits after a '.' carry an add
+        // through to the byte after them.
+        const uint64_t after_dot = before(c.dot, last_dot);
+        unsigned long long sum;
+        const bool carry1 = __builtin_uaddll_overflow(after_dot & c.digit, c.digit, &sum);
+        const bool carry2 = __builtin_uaddll_overflow(sum, fraction_carry ? 1 : 0, &sum);
+        fraction_carry = carry1 || carry2;
+        const uint64_t fraction_end = (sum & ~c.digit) | (after_dot & ~c.digit);
+        uint64_t run16 = c.digit;
+        run16 &= run16 >> 1, run16 &= run16 >> 2, run16 &= run16 >> 4, run16 &= run16 >> 8;
+        const uint64_t bad = ~(token | sep | c.cr) | (c.minus & ~before(sep, last_sep)) |
+                             (before(c.minus, last_minus) & ~(c.digit | c.dot)) |
+                             (before(c.cr, last_cr) & ~c.nl) |
+                             (before(lone_dot, last_lone_dot) & ~c.digit) |
+                             (fraction_end & (c.dot | c.minus)) | run16;
+        const uint64_t starts = token & ~before(token, last_token);
+
+        unsigned from = 0;  // the current line's first bit in this block
+        for (uint64_t nl = c.nl; nl != 0; nl &= nl - 1) {
+            const unsigned at = unsigned(std::countr_zero(nl));
+            const uint64_t range = bit_range(from, at);
+            const char* next = q + at + 1;
+            const uint64_t here = starts & range;
+            const size_t here_count = size_t(std::popcount(here));
+            if (line_bad || (bad & range) != 0 || line_tokens + here_count != tokens_per_line) {
+                ++lines_by_token;
+                if (take_line<false>(line, ply, uv) != next) return nullptr;
+                if (uvs > 0) {
+                    const char* from_uv = uv_start_before(next - 1, uvs);
+                    if (!uv.take(from_uv, size_t(next - from_uv))) return nullptr;
+                }
+            } else if (uvs > 0) {
+                // The uvs-th last token start: in this block, the previous one, or (a line
+                // over more than two blocks) found by walking back.
+                const size_t earlier = uvs > here_count ? uvs - here_count : 0;
+                const char* from_uv = earlier == 0 ? q + nth_highest(here, uvs)
+                                      : size_t(std::popcount(before_starts)) >= earlier
+                                          ? q - 64 + nth_highest(before_starts, earlier)
+                                          : uv_start_before(next - 1, uvs);
+                if (!uv.take(from_uv, size_t(next - from_uv))) return nullptr;
+            }
+            if (++lines == want) return next;
+            line = next, line_bad = false, line_tokens = 0, before_starts = 0;
+            from = at + 1;
+        }
+        before_starts = 0;
+        if (from < 64) {
+            const uint64_t rest = bit_range(from, 63);
+            line_bad = line_bad || (bad & rest) != 0;
+            before_starts = starts & rest;
+            line_tokens += size_t(std::popcount(before_starts));
+        }
+        last_sep = sep >> 63, last_sep_minus = (sep | c.minus) >> 63, last_minus = c.minus >> 63;
+        last_cr = c.cr >> 63, last_lone_dot = lone_dot >> 63, last_dot = c.dot >> 63;
+        last_token = token >> 63;
+    }
+    return nullptr;  // the file ends within the vertex lines
+}
+
+// The same walk with AVX2 and popcnt, on the machines that have them.
+[[gnu::target("avx2,popcnt"), gnu::flatten]] const char* blockwise_avx2(const char* p,
+                                                                        const char* end,
+                                                                        const AsciiPly& ply,
+                                                                        UvText& uv) {
+    return blockwise<classify_avx2>(p, end, ply, uv);
+}
+[[gnu::flatten]] const char* blockwise_sse2(const char* p, const char* end, const AsciiPly& ply,
+                                            UvText& uv) {
+    return blockwise<classify_sse2>(p, end, ply, uv);
+}
+
+#endif
+
+}  // namespace
+
+const char* take_vertex_lines_by_token(const char* p, const AsciiPly& ply, UvText& uv) {
+    for (uint64_t v = 0; v < ply.vertex_count && p; ++v) p = take_line<true>(p, ply, uv);
+    return p;
+}
+
+const char* take_vertex_lines(const char* p, [[maybe_unused]] const char* end, const AsciiPly& ply,
+                              UvText& uv, [[maybe_unused]] Blocks blocks) {
+    lines_by_token = 0;
+#if defined(__SSE2__)
+    if (ply.blockwise) {
+        static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+        return avx2 && blocks == Blocks::fastest ? blockwise_avx2(p, end, ply, uv)
+                                                 : blockwise_sse2(p, end, ply, uv);
+    }
+#endif
+    lines_by_token = ply.vertex_count;
+    return take_vertex_lines_by_token(p, ply, uv);
+}
+
+uint64_t vertex_lines_by_token() {
+    return lines_by_token;
+}
+
+}  // namespace kb

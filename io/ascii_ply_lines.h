@@ -1,0 +1,105 @@
+#pragma once
+// Internal to io/: the vertex lines of an ASCII PLY checked without building a mesh, what the
+// topology check (io/pose_stream.cpp) reads of every pose but pose 0. A line is accepted only
+// when io/ply_reader.cpp reads every value on it (finite, in range, the declared count);
+// anything else is left to the reader (the pose is then read whole).
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kb {
+
+// An ASCII PLY whose check can go line by line: "format ascii 1.0", the vertex element first
+// with scalar properties only, then the face element. Its body is the vertex lines, one
+// record each, then everything from the first face line to the end (the tail).
+struct AsciiPly {
+    struct Prop {
+        bool real;  // float or double; else an integer type in [lo, hi]
+        int64_t lo, hi;
+        bool uv;  // a texture coordinate (io/ply_reader.cpp's names)
+    };
+    std::string header;  // through the newline after end_header
+    uint64_t vertex_count = 0;
+    std::vector<Prop> props;
+    // Every property a float or double and the texture coordinates, if any, the last ones
+    // on the line: its lines are classified 64 bytes at a time (take_vertex_lines).
+    bool blockwise = false;
+};
+
+// The property names io/ply_reader.cpp takes for texture coordinates.
+bool is_ply_uv_name(const std::string& name);
+
+// The layout of the ASCII PLY `file`, or nothing when it is not such a file.
+std::optional<AsciiPly> ascii_ply_layout(std::string_view file);
+
+// The texture coordinate text of the vertex lines, collected (pose 0's) or compared with
+// pose 0's as it comes. Which text depends on the layout: with `blockwise`, each line from
+// its first texture coordinate through its '\n'; else each texture coordinate token and a
+// blank. The poses compared have pose 0's header, so the same layout.
+class UvText {
+public:
+    static UvText collect(std::string& into) { return UvText(&into, nullptr); }
+    static UvText compare(const std::string& with) { return UvText(nullptr, &with); }
+    // Takes the bytes [from, from + n); false when they are not the reference's next ones.
+    bool take(const char* from, size_t n) {
+        if (out_) {
+            out_->append(from, n);
+            return true;
+        }
+        if (n > ref_->size() - at_) return false;
+        // A line's few bytes, compared 8 at a time inline (a call to memcmp costs more).
+        const char* r = ref_->data() + at_;
+        size_t i = 0;
+        for (; i + 8 <= n; i += 8) {
+            uint64_t a, b;
+            std::memcpy(&a, from + i, 8);
+            std::memcpy(&b, r + i, 8);
+            if (a != b) return false;
+        }
+        for (; i < n; ++i)
+            if (from[i] != r[i]) return false;
+        at_ += n;
+        return true;
+    }
+    // Takes a token and the blank after it.
+    bool take_token(const char* from, size_t n) {
+        if (out_) {
+            out_->append(from, n);
+            *out_ += ' ';
+            return true;
+        }
+        if (!take(from, n) || at_ == ref_->size() || (*ref_)[at_] != ' ') return false;
+        ++at_;
+        return true;
+    }
+    // True when every reference byte was taken (always when collecting).
+    bool complete() const { return !ref_ || at_ == ref_->size(); }
+
+private:
+    UvText(std::string* out, const std::string* ref) : out_(out), ref_(ref) {}
+    std::string* out_;
+    const std::string* ref_;
+    size_t at_ = 0;
+};
+
+// Walks ply.vertex_count vertex lines from p: each exactly the properties' plain numbers
+// (blanks between, a '\r' before the '\n' allowed), the texture coordinates handed to `uv`. Returns
+// where the tail starts, or null when a line is not so or `uv` says no. The text must be readable
+// for 64 bytes past `end`, and hold a '\0' at `end`. `blocks`: the classifier for a blockwise
+// layout, the fastest this CPU has (AVX2) unless the tests ask for the baseline one (SSE2).
+enum class Blocks { fastest, sse2 };
+const char* take_vertex_lines(const char* p, const char* end, const AsciiPly& ply, UvText& uv,
+                              Blocks blocks = Blocks::fastest);
+
+// The same walk a token at a time, for any layout: what take_vertex_lines falls back to
+// for a line its blocks do not settle, and its reference in the tests.
+const char* take_vertex_lines_by_token(const char* p, const AsciiPly& ply, UvText& uv);
+
+// How many lines the last take_vertex_lines call on this thread took a token at a time.
+uint64_t vertex_lines_by_token();
+
+}  // namespace kb

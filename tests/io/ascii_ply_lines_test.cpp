@@ -1,0 +1,292 @@
+// The blockwise walk over an ASCII PLY's vertex lines against the walk a token at a time
+// (which the pose-stream tests hold to load_poses' verdicts): the same verdict and tail on
+// exporter-style lines and on random edits of them, with the blocks doing the work.
+#include "io/ascii_ply_lines.h"
+
+#include <gtest/gtest.h>
+
+#include "core/quote.h"
+#include "io/mesh_reader.h"
+
+#include <cstdio>
+#include <random>
+#include <string>
+
+namespace kb {
+namespace {
+
+// An ASCII PLY header: `props` float properties named so (x y z first), its vertex count.
+std::string header(const std::vector<std::string>& props, size_t vertices,
+                   const char* type = "float") {
+    std::string h = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(vertices) + "\n";
+    for (const std::string& p : props) h += std::string("property ") + type + " " + p + "\n";
+    return h + "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+}
+
+// A pose's text in a buffer as the check holds it: kPadding zero bytes after it.
+struct Text {
+    std::string bytes;
+    size_t size;
+    explicit Text(std::string s) : bytes(std::move(s)), size(bytes.size()) {
+        bytes.append(64, '\0');
+    }
+    const char* begin() const { return bytes.data(); }
+    const char* end() const { return bytes.data() + size; }
+};
+
+enum class Style { blender, shortest, messy };
+
+// m vertex lines of `cols` values: Blender's "%.6f", keybake's shortest "%.9g" (exponents
+// for small values), or a mix of blanks, tabs, "\r\n", "-0", ".5", "5." and long digits.
+std::string vertex_lines(size_t m, size_t cols, Style style, std::mt19937& rng) {
+    std::uniform_real_distribution<double> value(-2.0, 2.0);
+    std::string s;
+    char buf[64];
+    for (size_t v = 0; v < m; ++v) {
+        for (size_t c = 0; c < cols; ++c) {
+            double x = value(rng);
+            if (style == Style::shortest && rng() % 7 == 0) x *= 1e-6;
+            const char* sep = c == 0 ? "" : " ";
+            if (style == Style::messy) {
+                const char* seps[] = {" ", "  ", "\t", " \t "};
+                sep = c == 0 ? (rng() % 5 == 0 ? " " : "") : seps[rng() % 4];
+                switch (rng() % 8) {
+                    case 0:
+                        std::snprintf(buf, sizeof buf, "-0");
+                        break;
+                    case 1:
+                        std::snprintf(buf, sizeof buf, ".%u", unsigned(rng() % 1000));
+                        break;
+                    case 2:
+                        std::snprintf(buf, sizeof buf, "%u.", unsigned(rng() % 1000));
+                        break;
+                    case 3:
+                        std::snprintf(buf, sizeof buf, "%.20f", x);  // a 20-digit fraction
+                        break;
+                    case 4:
+                        std::snprintf(buf, sizeof buf, "%.3e", x);
+                        break;
+                    default:
+                        std::snprintf(buf, sizeof buf, "%.7g", x);
+                }
+            } else {
+                std::snprintf(buf, sizeof buf, style == Style::blender ? "%.6f" : "%.9g", x);
+            }
+            s += sep;
+            s += buf;
+        }
+        if (style == Style::messy && rng() % 4 == 0) s += rng() % 2 ? " " : "\r";
+        s += '\n';
+    }
+    return s;
+}
+
+struct Walks {
+    const char* blocks;  // take_vertex_lines with the fastest classifier
+    const char* sse2;    // with the SSE2 one
+    const char* by_token;
+    uint64_t lines_by_token;  // of the fastest walk
+};
+
+// The three walks over `text` (header included); texture coordinates compared with `uvs`
+// when given, else collected.
+Walks walk(const Text& text, const AsciiPly& ply, const std::string* uvs_blocks = nullptr,
+           const std::string* uvs_tokens = nullptr) {
+    const char* body = text.begin() + ply.header.size();
+    std::string sink1, sink2, sink3;
+    UvText a = uvs_blocks ? UvText::compare(*uvs_blocks) : UvText::collect(sink1);
+    UvText b = uvs_blocks ? UvText::compare(*uvs_blocks) : UvText::collect(sink2);
+    UvText c = uvs_tokens ? UvText::compare(*uvs_tokens) : UvText::collect(sink3);
+    Walks w;
+    w.blocks = take_vertex_lines(body, text.end(), ply, a);
+    w.lines_by_token = vertex_lines_by_token();
+    w.sse2 = take_vertex_lines(body, text.end(), ply, b, Blocks::sse2);
+    w.by_token = take_vertex_lines_by_token(body, ply, c);
+    if (w.blocks && !a.complete()) w.blocks = nullptr;
+    if (w.sse2 && !b.complete()) w.sse2 = nullptr;
+    if (w.by_token && !c.complete()) w.by_token = nullptr;
+    return w;
+}
+
+TEST(AsciiPlyLines, ExporterLinesAreTakenByTheBlocks) {
+    std::mt19937 rng(7);
+    const std::vector<std::string> props = {"x", "y", "z", "nx", "ny", "nz"};
+    for (Style style : {Style::blender, Style::shortest, Style::messy}) {
+        const size_t m = 3000;
+        const std::string lines = vertex_lines(m, props.size(), style, rng);
+        const Text text(header(props, m) + lines + "3 0 1 2\n");
+        std::optional<AsciiPly> ply = ascii_ply_layout(text.bytes);
+        ASSERT_TRUE(ply);
+        ASSERT_TRUE(ply->blockwise);
+        const Walks w = walk(text, *ply);
+        const char* tail = text.begin() + ply->header.size() + lines.size();
+        EXPECT_EQ(w.by_token, tail) << int(style);
+        EXPECT_EQ(w.blocks, tail) << int(style);
+        EXPECT_EQ(w.sse2, tail) << int(style);
+        // Blender's lines never need a token at a time; shortest ones only with exponents.
+        if (style == Style::blender) {
+            EXPECT_EQ(w.lines_by_token, 0u);
+        } else if (style == Style::shortest) {
+            EXPECT_LT(w.lines_by_token, m * 3 / 4);
+        }
+    }
+}
+
+// Lines of three values, each with the verdict io/ply_reader.cpp gives it (the accepted
+// ones parse), one after a
+// block boundary's worth of good lines so that it sits across block boundaries too.
+TEST(AsciiPlyLines, EachRuleOfTheBlocksGivesTheReadersVerdict) {
+    const std::string digits30(30, '7');
+    const struct {
+        std::string line;
+        bool ok;
+    } cases[] = {{"1 2 3", true},
+                 {"-1 -2. -.5", true},
+                 {"1\t2\t3 \r", true},
+                 {"  0.25 -0 000.5", true},
+                 {digits30 + ".5 0 0", true},
+                 {"0." + digits30 + digits30 + " 1 1", true},
+                 {"1" + digits30 + ".5 0 0", false},  // 31 digits: 1e30 or more
+                 {"1e5 2E-3 +3", true},
+                 {"1 2", false},
+                 {"1 2 3 4", false},
+                 {"1..2 0 0", false},
+                 {"1.2.3 0 0", false},
+                 {". 0 0", false},
+                 {"- 0 0", false},
+                 {"-. 0 0", false},
+                 {"1- 0 0", false},
+                 {"1-2 0 0", false},
+                 {"--1 0 0", false},
+                 {"1e 0 0", false},
+                 {"1 2\r3", false},
+                 {"1 2 \r 3", false},
+                 {"nan 0 0", false},
+                 {"inf 0 0", false},
+                 {"1 2 3x", false},
+                 {"", false}};
+    const std::vector<std::string> props = {"x", "y", "z"};
+    for (size_t shift = 0; shift < 70; ++shift) {
+        for (const auto& c : cases) {
+            const std::string pad = std::string(shift, ' ') + "0 0 0\n";
+            const std::string lines = pad + c.line + "\n" + pad;
+            const Text text(header(props, 3) + lines + "3 0 1 2\n");
+            std::optional<AsciiPly> ply = ascii_ply_layout(text.bytes);
+            ASSERT_TRUE(ply);
+            const Walks w = walk(text, *ply);
+            const char* want = c.ok ? text.begin() + ply->header.size() + lines.size() : nullptr;
+            EXPECT_EQ(w.by_token, want) << quoted(c.line) << " shifted " << shift;
+            EXPECT_EQ(w.blocks, want) << quoted(c.line) << " shifted " << shift;
+            EXPECT_EQ(w.sse2, want) << quoted(c.line) << " shifted " << shift;
+            if (c.ok) {
+                EXPECT_NO_THROW(parse_ply(text.begin(), text.size, "t.ply")) << c.line;
+            }
+        }
+    }
+}
+
+// An edit at a random place: a byte replaced by, or inserted as, one that matters to the
+// number grammar or the line structure, or a byte removed.
+std::string edited(std::string s, size_t from, std::mt19937& rng) {
+    static const char kinds[] = "0123456789-+.eE \t\r\n\v#x";
+    const size_t at = from + rng() % (s.size() - from);
+    const char c = kinds[rng() % (sizeof kinds - 1)];
+    switch (rng() % 3) {
+        case 0:
+            s[at] = c;
+            break;
+        case 1:
+            s.insert(s.begin() + long(at), c);
+            break;
+        default:
+            s.erase(s.begin() + long(at));
+    }
+    return s;
+}
+
+// Without texture coordinates the blocks only decide which lines go a token at a time: the
+// verdict and the tail are the token walk's, edit for edit.
+TEST(AsciiPlyLines, EditsGetTheTokenWalksVerdict) {
+    std::mt19937 rng(11);
+    const std::vector<std::string> props = {"x", "y", "z"};
+    const size_t m = 200;
+    int accepted = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Style style = Style(i % 3);
+        std::string base = header(props, m) + vertex_lines(m, props.size(), style, rng);
+        const size_t body = base.size();
+        base += "3 0 1 2\n";
+        std::optional<AsciiPly> ply = ascii_ply_layout(base);
+        ASSERT_TRUE(ply);
+        std::string s = base;
+        for (int e = 0, n = 1 + int(rng() % 3); e < n; ++e) s = edited(s, ply->header.size(), rng);
+        const Text text(s);
+        const Walks w = walk(text, *ply);
+        ASSERT_EQ(w.blocks, w.by_token) << "edit " << i << ":\n" << s.substr(0, body + 40);
+        ASSERT_EQ(w.sse2, w.by_token) << "edit " << i;
+        accepted += w.by_token != nullptr;
+    }
+    // Both kinds of verdict were seen.
+    EXPECT_GT(accepted, 100);
+    EXPECT_LT(accepted, 2900);
+}
+
+// With texture coordinates (the last properties) the blocks compare each line's text from
+// the first one on, a stricter test than token by token: whatever they accept, the token walk
+// accepts too, and a pose whose coordinates are pose 0's text is accepted by both.
+TEST(AsciiPlyLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
+    std::mt19937 rng(13);
+    const std::vector<std::string> props = {"x", "y", "z", "s", "t"};
+    const size_t m = 150;
+    int same = 0;
+    for (int i = 0; i < 2000; ++i) {
+        const Style style = Style(i % 3);
+        const std::string base =
+            header(props, m) + vertex_lines(m, props.size(), style, rng) + "3 0 1 2\n";
+        std::optional<AsciiPly> ply = ascii_ply_layout(base);
+        ASSERT_TRUE(ply);
+        ASSERT_TRUE(ply->blockwise);
+        const Text first(base);
+        std::string uv_blocks, uv_tokens;
+        UvText a = UvText::collect(uv_blocks), b = UvText::collect(uv_tokens);
+        const char* body = first.begin() + ply->header.size();
+        ASSERT_TRUE(take_vertex_lines(body, first.end(), *ply, a));
+        ASSERT_TRUE(take_vertex_lines_by_token(body, *ply, b));
+
+        std::string s = base;
+        if (i % 4 != 0) s = edited(s, ply->header.size(), rng);
+        const Text text(s);
+        const Walks w = walk(text, *ply, &uv_blocks, &uv_tokens);
+        if (w.blocks) {
+            ASSERT_EQ(w.blocks, w.by_token) << "edit " << i;
+        }
+        ASSERT_EQ(w.blocks, w.sse2) << "edit " << i;
+        if (i % 4 == 0) {  // unedited
+            EXPECT_NE(w.blocks, nullptr);
+            EXPECT_NE(w.by_token, nullptr);
+        }
+        same += w.blocks == w.by_token;
+    }
+    EXPECT_GT(same, 1800);
+}
+
+// Integer properties (colours) are range-checked token by token: no blocks.
+TEST(AsciiPlyLines, IntegerPropertiesGoTokenByToken) {
+    std::optional<AsciiPly> ply = ascii_ply_layout(header({"x", "y", "z", "red"}, 1, "uchar"));
+    ASSERT_TRUE(ply);
+    EXPECT_FALSE(ply->blockwise);
+    std::optional<AsciiPly> mid = ascii_ply_layout(header({"x", "s", "t", "z"}, 1));
+    ASSERT_TRUE(mid);
+    EXPECT_FALSE(mid->blockwise) << "texture coordinates before the last property";
+    const Text text(header({"x", "y", "z", "red"}, 2, "uchar") + "1 2 3 255\n4 5 6 256\n3 0 1 2\n");
+    std::optional<AsciiPly> two = ascii_ply_layout(text.bytes);
+    ASSERT_TRUE(two);
+    std::string sink;
+    UvText uv = UvText::collect(sink);
+    EXPECT_EQ(take_vertex_lines(text.begin() + two->header.size(), text.end(), *two, uv), nullptr)
+        << "256 does not fit uchar";
+    EXPECT_EQ(vertex_lines_by_token(), 2u);
+}
+
+}  // namespace
+}  // namespace kb
