@@ -37,7 +37,10 @@ struct PoseSet {
     // loop's window, core/key_window.h, holds the ones the next frames need). Null for a held
     // set, whose `positions` hold every keyframe.
     std::shared_ptr<const KeySource> source;
-    size_t streamed_keys = 0;            // a streamed set's keyframe count
+    size_t streamed_keys = 0;  // a streamed set's keyframe count
+    // A streamed set: how many poses its topology check read whole (another layout than
+    // pose 0's, or bytes that differ from it), each parsed in full rather than compared.
+    size_t streamed_checked_whole = 0;
     bool streamed_colors_blend = false;  // a streamed set: every pose has colours
     std::vector<uint32_t> face_offsets;  // shared faces, CSR as in Mesh
     std::vector<uint32_t> face_indices;

@@ -19,10 +19,10 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
-#include "io/ascii_ply_lines.h"
 #include "io/inputs.h"
 #include "io/mesh_reader.h"
 #include "io/paths.h"
+#include "io/vertex_lines.h"
 
 namespace kb {
 
@@ -285,15 +285,19 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
            at == first.uvs.size();
 }
 
-// Pose 0 as an ASCII PLY taken line by line: its layout, its texture coordinate tokens
-// (each followed by a blank) and its tail, what the other poses' are compared with.
+// Pose 0 as an ASCII PLY or OFF taken line by line: its layout, its texture coordinate text
+// and its tail, what the other poses' are compared with.
 struct AsciiFirst {
-    AsciiPly ply;
-    std::string uv_tokens, tail;
+    std::string extension;  // ".ply" or ".off": the reader the others must go to
+    VertexLines lines;
+    std::string uvs, tail;
 };
 
-bool is_ply_path(const std::string& path) {
-    return lower_extension(path) == ".ply";
+// The layout of the text pose `file` read from `path`, by the reader its extension picks.
+std::optional<VertexLines> text_layout(const std::string& extension, std::string_view file) {
+    if (extension == ".ply") return ascii_ply_layout(file);
+    if (extension == ".off") return ascii_off_layout(file);
+    return std::nullopt;
 }
 
 // Whole files read into buffers that the checks of one load share: a fresh buffer for each
@@ -367,33 +371,37 @@ private:
 };
 
 std::optional<AsciiFirst> ascii_first(const std::string& path, FileBuffers& buffers) {
-    if (!is_ply_path(path)) return std::nullopt;
+    const std::string extension = lower_extension(path);
+    if (extension != ".ply" && extension != ".off") return std::nullopt;
     std::optional<FileBuffers::Text> whole = buffers.read(path);
     if (!whole) return std::nullopt;
     const std::string_view file = whole->view();
-    std::optional<AsciiPly> ply = ascii_ply_layout(file);
-    if (!ply) return std::nullopt;
-    AsciiFirst first{std::move(*ply), {}, {}};
+    std::optional<VertexLines> lines = text_layout(extension, file);
+    if (!lines) return std::nullopt;
+    AsciiFirst first{extension, std::move(*lines), {}, {}};
     const char* end = file.data() + file.size();
-    UvText uv = UvText::collect(first.uv_tokens);
-    const char* tail = take_vertex_lines(file.data() + first.ply.header.size(), end, first.ply, uv);
+    UvText uv = UvText::collect(first.uvs);
+    const char* tail =
+        take_vertex_lines(file.data() + first.lines.header.size(), end, first.lines, uv);
     if (!tail) return std::nullopt;
     first.tail.assign(tail, end);
     return first;
 }
 
-// True when the pose at `path` is an ASCII PLY with pose 0's header, vertex lines of plain
-// numbers with pose 0's texture coordinate tokens, and pose 0's tail byte for byte: its
-// counts, faces, texture coordinates, materials and colour properties are pose 0's, and
-// every vertex value reads (its positions are read when it enters the window).
-bool same_ascii_ply(const std::string& path, const AsciiFirst& first, FileBuffers& buffers) {
-    if (!is_ply_path(path)) return false;
+// True when the pose at `path` is an ASCII PLY or OFF (as pose 0) with pose 0's header,
+// vertex lines of plain numbers with pose 0's texture coordinate text, and pose 0's tail
+// byte for byte: its counts, faces, texture coordinates, materials and colour properties
+// are pose 0's, and every vertex value reads (its positions are read when it enters the
+// window).
+bool same_ascii_pose(const std::string& path, const AsciiFirst& first, FileBuffers& buffers) {
+    if (lower_extension(path) != first.extension) return false;
     std::optional<FileBuffers::Text> whole = buffers.read(path);
-    if (!whole || !whole->view().starts_with(first.ply.header)) return false;
+    if (!whole || !whole->view().starts_with(first.lines.header)) return false;
     const std::string_view file = whole->view();
     const char* end = file.data() + file.size();
-    UvText uv = UvText::compare(first.uv_tokens);
-    const char* tail = take_vertex_lines(file.data() + first.ply.header.size(), end, first.ply, uv);
+    UvText uv = UvText::compare(first.uvs);
+    const char* tail =
+        take_vertex_lines(file.data() + first.lines.header.size(), end, first.lines, uv);
     return tail && uv.complete() && size_t(end - tail) == first.tail.size() &&
            std::memcmp(tail, first.tail.data(), first.tail.size()) == 0;
 }
@@ -590,7 +598,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     // Pose 0's face bytes (read, not parsed), then on the pool: pose 0 parsed (task 0) while
     // every other pose's face bytes are compared with them, one file per thread.
     std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
-    std::optional<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY lines
+    std::optional<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
     FileBuffers buffers;                    // for ASCII poses, freed after the check
     if (!first_faces && p > 1) first_ascii = ascii_first(paths[0], buffers);
     Mesh mesh;
@@ -602,7 +610,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
                 mesh = read_mesh(paths[0]);
             else
                 same_bytes[k] = (first_faces && same_face_bytes(paths[k], *first_faces)) ||
-                                (first_ascii && same_ascii_ply(paths[k], *first_ascii, buffers));
+                                (first_ascii && same_ascii_pose(paths[k], *first_ascii, buffers));
         } catch (...) {
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }
@@ -667,6 +675,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     split_corner_uvs(set);
     set.names = paths;
     set.streamed_keys = p;
+    set.streamed_checked_whole = whole.size();
     set.streamed_colors_blend = colors_blend;
     set.source = std::make_shared<FileKeySource>(paths, std::move(first), m, set.split_sources,
                                                  set.streamed_colors_blend, std::move(decoder));

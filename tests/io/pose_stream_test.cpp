@@ -310,27 +310,27 @@ TEST(PoseStream, AsciiPlyPosesAreCheckedAsLoadPosesChecksThem) {
 
 // Random edits of an ASCII pose (bytes changed, inserted, removed): the streamed check and
 // load_poses agree on every one, error or not, message for message.
-TEST(PoseStream, AsciiEditsGiveLoadPosesVerdict) {
-    const std::string dir = scratch_dir("stream_ascii_edits");
-    std::string text =
-        "ply\nformat ascii 1.0\nelement vertex 12\nproperty float x\n"
-        "property float y\nproperty float z\nproperty float s\nproperty float t\n"
-        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-        "element face 5\nproperty list uchar int vertex_indices\nend_header\n";
-    for (int i = 0; i < 12; ++i)
-        text += std::to_string(0.25 * i) + " -" + std::to_string(i % 3) + " 1e-3 0." +
-                std::to_string(i) + " 0.5 " + std::to_string(20 * i) + " 7 255\n";
-    text += "3 0 1 2\n4 1 2 3 4\n3 5 6 7\n3 8 9 10\n3 9 10 11\n";
-    std::vector<std::string> paths = {dir + "/p0.ply", dir + "/p1.ply", dir + "/p2.ply"};
-    write_file(paths[0], text);
-    write_file(paths[2], text);
+// Three poses as text (`extension` picks the reader), pose 1 edited at random 400 times:
+// load_poses_streamed's verdict and message are load_poses' each time. Unedited, the check
+// compares the text rather than parsing it (no pose read whole).
+void expect_edits_give_load_poses_verdict(const std::string& name, const std::string& text,
+                                          const std::string& body_after) {
+    const std::string dir = scratch_dir(name);
+    const std::string ext = name.substr(name.rfind('_') + 1);
+    std::vector<std::string> paths = {dir + "/p0." + ext, dir + "/p1." + ext, dir + "/p2." + ext};
+    for (const std::string& path : paths) write_file(path, text);
     ThreadPool pool(2);
+    {
+        std::vector<std::string> warnings;
+        EXPECT_EQ(load_poses_streamed(paths, pool, warnings).streamed_checked_whole, 0u) << name;
+        expect_same_keyframes(paths);
+    }
     std::mt19937 rng(5);
     const std::string alphabet = " \t\r\n0123456789.-+eE#xn";
     int errors = 0;
     for (int n = 0; n < 400; ++n) {
         std::string edited = text;
-        const size_t body = edited.find("end_header\n") + 11;
+        const size_t body = edited.find(body_after) + body_after.size();
         for (int e = 0, edits = 1 + int(rng() % 3); e < edits; ++e) {
             const size_t at = body + rng() % (edited.size() - body);
             const char c = alphabet[rng() % alphabet.size()];
@@ -348,12 +348,52 @@ TEST(PoseStream, AsciiEditsGiveLoadPosesVerdict) {
         }
         write_file(paths[1], edited);
         const std::string held = load_error(load_poses, paths, pool);
-        EXPECT_EQ(held, load_error(load_poses_streamed, paths, pool)) << edited;
+        EXPECT_EQ(held, load_error(load_poses_streamed, paths, pool)) << name << "\n" << edited;
         errors += held != "no error";
-        if (HasFailure()) return;
+        if (::testing::Test::HasFailure()) return;
     }
-    EXPECT_GT(errors, 100);  // the edits reach both verdicts
-    EXPECT_LT(errors, 390);
+    EXPECT_GT(errors, 100) << name;  // the edits reach both verdicts
+    EXPECT_LT(errors, 390) << name;
+}
+
+TEST(PoseStream, AsciiEditsGiveLoadPosesVerdict) {
+    // Colours (integers, range-checked): token by token.
+    std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 12\nproperty float x\n"
+        "property float y\nproperty float z\nproperty float s\nproperty float t\n"
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "element face 5\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int i = 0; i < 12; ++i)
+        text += std::to_string(0.25 * i) + " -" + std::to_string(i % 3) + " 1e-3 0." +
+                std::to_string(i) + " 0.5 " + std::to_string(20 * i) + " 7 255\n";
+    const std::string faces = "3 0 1 2\n4 1 2 3 4\n3 5 6 7\n3 8 9 10\n3 9 10 11\n";
+    expect_edits_give_load_poses_verdict("stream_edits_ply", text + faces, "end_header\n");
+
+    // Blender's layout (floats, UVs last): in 64-byte blocks. 40 vertices, so that lines
+    // cross blocks.
+    std::string blender =
+        "ply\nformat ascii 1.0\ncomment Created by Blender\nelement vertex 40\n"
+        "property float x\nproperty float y\nproperty float z\nproperty float nx\n"
+        "property float ny\nproperty float nz\nproperty float s\nproperty float t\n"
+        "element face 5\nproperty list uchar uint vertex_indices\nend_header\n";
+    std::string lines;
+    char line[200];
+    for (int i = 0; i < 40; ++i) {
+        std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", 0.1 * i,
+                      -0.37 * i, 1.5 - 0.02 * i, 0.6, -0.8, 0.0, (i % 7) / 7.0, (i / 7) / 7.0);
+        lines += line;
+    }
+    expect_edits_give_load_poses_verdict("stream_edits_blender_ply", blender + lines + faces,
+                                         "end_header\n");
+
+    // STOFF: x y z s t, the same way.
+    std::string off = "STOFF\n40 5 0\n";
+    for (int i = 0; i < 40; ++i) {
+        std::snprintf(line, sizeof line, "%g %g %.7g %.6f %.6f\n", 0.1 * i, -0.37 * i, 1e-6 * i,
+                      (i % 7) / 7.0, (i / 7) / 7.0);
+        off += line;
+    }
+    expect_edits_give_load_poses_verdict("stream_edits_off", off + faces, "40 5 0\n");
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 #pragma once
-// Internal to io/: the vertex lines of an ASCII PLY checked without building a mesh, what the
-// topology check (io/pose_stream.cpp) reads of every pose but pose 0. A line is accepted only
-// when io/ply_reader.cpp reads every value on it (finite, in range, the declared count);
-// anything else is left to the reader (the pose is then read whole).
+// Internal to io/: the vertex lines of an ASCII PLY or OFF checked without building a mesh,
+// what the topology check (io/pose_stream.cpp) reads of every pose but pose 0. A line is
+// accepted only when the reader (io/ply_reader.cpp, io/off_reader.cpp) reads every value on
+// it (finite, in range, the declared count); anything else is left to the reader (the pose
+// is then read whole).
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -13,16 +14,17 @@
 
 namespace kb {
 
-// An ASCII PLY whose check can go line by line: "format ascii 1.0", the vertex element first
-// with scalar properties only, then the face element. Its body is the vertex lines, one
-// record each, then everything from the first face line to the end (the tail).
-struct AsciiPly {
+// A text pose whose check can go line by line: its header, then the vertex lines, one
+// vertex each, then everything from the first face line to the end (the tail). An ASCII PLY
+// ("format ascii 1.0", the vertex element first with scalar properties only, then the face
+// element) or an ASCII OFF without colours (the keyword, the counts, x y z [nx ny nz] [s t]).
+struct VertexLines {
     struct Prop {
         bool real;  // float or double; else an integer type in [lo, hi]
         int64_t lo, hi;
-        bool uv;  // a texture coordinate (io/ply_reader.cpp's names)
+        bool uv;  // a texture coordinate
     };
-    std::string header;  // through the newline after end_header
+    std::string header;  // through the newline after end_header, or after the OFF counts
     uint64_t vertex_count = 0;
     std::vector<Prop> props;
     // Every property a float or double and the texture coordinates, if any, the last ones
@@ -33,8 +35,9 @@ struct AsciiPly {
 // The property names io/ply_reader.cpp takes for texture coordinates.
 bool is_ply_uv_name(const std::string& name);
 
-// The layout of the ASCII PLY `file`, or nothing when it is not such a file.
-std::optional<AsciiPly> ascii_ply_layout(std::string_view file);
+// The layout of the ASCII PLY or OFF `file`, or nothing when it is not such a file.
+std::optional<VertexLines> ascii_ply_layout(std::string_view file);
+std::optional<VertexLines> ascii_off_layout(std::string_view file);
 
 // The texture coordinate text of the vertex lines, collected (pose 0's) or compared with
 // pose 0's as it comes. Which text depends on the layout: with `blockwise`, each line from
@@ -92,12 +95,12 @@ private:
 // for 64 bytes past `end`, and hold a '\0' at `end`. `blocks`: the classifier for a blockwise
 // layout, the fastest this CPU has (AVX2) unless the tests ask for the baseline one (SSE2).
 enum class Blocks { fastest, sse2 };
-const char* take_vertex_lines(const char* p, const char* end, const AsciiPly& ply, UvText& uv,
+const char* take_vertex_lines(const char* p, const char* end, const VertexLines& ply, UvText& uv,
                               Blocks blocks = Blocks::fastest);
 
 // The same walk a token at a time, for any layout: what take_vertex_lines falls back to
 // for a line its blocks do not settle, and its reference in the tests.
-const char* take_vertex_lines_by_token(const char* p, const AsciiPly& ply, UvText& uv);
+const char* take_vertex_lines_by_token(const char* p, const VertexLines& ply, UvText& uv);
 
 // How many lines the last take_vertex_lines call on this thread took a token at a time.
 uint64_t vertex_lines_by_token();

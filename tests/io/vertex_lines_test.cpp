@@ -1,7 +1,7 @@
-// The blockwise walk over an ASCII PLY's vertex lines against the walk a token at a time
+// The blockwise walk over an ASCII PLY's or OFF's vertex lines against the walk a token at a time
 // (which the pose-stream tests hold to load_poses' verdicts): the same verdict and tail on
 // exporter-style lines and on random edits of them, with the blocks doing the work.
-#include "io/ascii_ply_lines.h"
+#include "io/vertex_lines.h"
 
 #include <gtest/gtest.h>
 
@@ -90,7 +90,7 @@ struct Walks {
 
 // The three walks over `text` (header included); texture coordinates compared with `uvs`
 // when given, else collected.
-Walks walk(const Text& text, const AsciiPly& ply, const std::string* uvs_blocks = nullptr,
+Walks walk(const Text& text, const VertexLines& ply, const std::string* uvs_blocks = nullptr,
            const std::string* uvs_tokens = nullptr) {
     const char* body = text.begin() + ply.header.size();
     std::string sink1, sink2, sink3;
@@ -108,14 +108,14 @@ Walks walk(const Text& text, const AsciiPly& ply, const std::string* uvs_blocks 
     return w;
 }
 
-TEST(AsciiPlyLines, ExporterLinesAreTakenByTheBlocks) {
+TEST(VertexLines, ExporterLinesAreTakenByTheBlocks) {
     std::mt19937 rng(7);
     const std::vector<std::string> props = {"x", "y", "z", "nx", "ny", "nz"};
     for (Style style : {Style::blender, Style::shortest, Style::messy}) {
         const size_t m = 3000;
         const std::string lines = vertex_lines(m, props.size(), style, rng);
         const Text text(header(props, m) + lines + "3 0 1 2\n");
-        std::optional<AsciiPly> ply = ascii_ply_layout(text.bytes);
+        std::optional<VertexLines> ply = ascii_ply_layout(text.bytes);
         ASSERT_TRUE(ply);
         ASSERT_TRUE(ply->blockwise);
         const Walks w = walk(text, *ply);
@@ -135,7 +135,7 @@ TEST(AsciiPlyLines, ExporterLinesAreTakenByTheBlocks) {
 // Lines of three values, each with the verdict io/ply_reader.cpp gives it (the accepted
 // ones parse), one after a
 // block boundary's worth of good lines so that it sits across block boundaries too.
-TEST(AsciiPlyLines, EachRuleOfTheBlocksGivesTheReadersVerdict) {
+TEST(VertexLines, EachRuleOfTheBlocksGivesTheReadersVerdict) {
     const std::string digits30(30, '7');
     const struct {
         std::string line;
@@ -171,7 +171,7 @@ TEST(AsciiPlyLines, EachRuleOfTheBlocksGivesTheReadersVerdict) {
             const std::string pad = std::string(shift, ' ') + "0 0 0\n";
             const std::string lines = pad + c.line + "\n" + pad;
             const Text text(header(props, 3) + lines + "3 0 1 2\n");
-            std::optional<AsciiPly> ply = ascii_ply_layout(text.bytes);
+            std::optional<VertexLines> ply = ascii_ply_layout(text.bytes);
             ASSERT_TRUE(ply);
             const Walks w = walk(text, *ply);
             const char* want = c.ok ? text.begin() + ply->header.size() + lines.size() : nullptr;
@@ -206,7 +206,7 @@ std::string edited(std::string s, size_t from, std::mt19937& rng) {
 
 // Without texture coordinates the blocks only decide which lines go a token at a time: the
 // verdict and the tail are the token walk's, edit for edit.
-TEST(AsciiPlyLines, EditsGetTheTokenWalksVerdict) {
+TEST(VertexLines, EditsGetTheTokenWalksVerdict) {
     std::mt19937 rng(11);
     const std::vector<std::string> props = {"x", "y", "z"};
     const size_t m = 200;
@@ -216,7 +216,7 @@ TEST(AsciiPlyLines, EditsGetTheTokenWalksVerdict) {
         std::string base = header(props, m) + vertex_lines(m, props.size(), style, rng);
         const size_t body = base.size();
         base += "3 0 1 2\n";
-        std::optional<AsciiPly> ply = ascii_ply_layout(base);
+        std::optional<VertexLines> ply = ascii_ply_layout(base);
         ASSERT_TRUE(ply);
         std::string s = base;
         for (int e = 0, n = 1 + int(rng() % 3); e < n; ++e) s = edited(s, ply->header.size(), rng);
@@ -234,7 +234,7 @@ TEST(AsciiPlyLines, EditsGetTheTokenWalksVerdict) {
 // With texture coordinates (the last properties) the blocks compare each line's text from
 // the first one on, a stricter test than token by token: whatever they accept, the token walk
 // accepts too, and a pose whose coordinates are pose 0's text is accepted by both.
-TEST(AsciiPlyLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
+TEST(VertexLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
     std::mt19937 rng(13);
     const std::vector<std::string> props = {"x", "y", "z", "s", "t"};
     const size_t m = 150;
@@ -243,7 +243,7 @@ TEST(AsciiPlyLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
         const Style style = Style(i % 3);
         const std::string base =
             header(props, m) + vertex_lines(m, props.size(), style, rng) + "3 0 1 2\n";
-        std::optional<AsciiPly> ply = ascii_ply_layout(base);
+        std::optional<VertexLines> ply = ascii_ply_layout(base);
         ASSERT_TRUE(ply);
         ASSERT_TRUE(ply->blockwise);
         const Text first(base);
@@ -271,21 +271,57 @@ TEST(AsciiPlyLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
 }
 
 // Integer properties (colours) are range-checked token by token: no blocks.
-TEST(AsciiPlyLines, IntegerPropertiesGoTokenByToken) {
-    std::optional<AsciiPly> ply = ascii_ply_layout(header({"x", "y", "z", "red"}, 1, "uchar"));
+TEST(VertexLines, IntegerPropertiesGoTokenByToken) {
+    std::optional<VertexLines> ply = ascii_ply_layout(header({"x", "y", "z", "red"}, 1, "uchar"));
     ASSERT_TRUE(ply);
     EXPECT_FALSE(ply->blockwise);
-    std::optional<AsciiPly> mid = ascii_ply_layout(header({"x", "s", "t", "z"}, 1));
+    std::optional<VertexLines> mid = ascii_ply_layout(header({"x", "s", "t", "z"}, 1));
     ASSERT_TRUE(mid);
     EXPECT_FALSE(mid->blockwise) << "texture coordinates before the last property";
     const Text text(header({"x", "y", "z", "red"}, 2, "uchar") + "1 2 3 255\n4 5 6 256\n3 0 1 2\n");
-    std::optional<AsciiPly> two = ascii_ply_layout(text.bytes);
+    std::optional<VertexLines> two = ascii_ply_layout(text.bytes);
     ASSERT_TRUE(two);
     std::string sink;
     UvText uv = UvText::collect(sink);
     EXPECT_EQ(take_vertex_lines(text.begin() + two->header.size(), text.end(), *two, uv), nullptr)
         << "256 does not fit uchar";
     EXPECT_EQ(vertex_lines_by_token(), 2u);
+}
+
+// The OFF keywords and count lines io/off_reader.cpp reads, and the ones left to it.
+TEST(VertexLines, OffLayoutFollowsTheKeyword) {
+    const struct {
+        const char* text;
+        bool taken;
+        size_t values;  // per vertex line
+    } cases[] = {{"OFF\n8 6 12\n", true, 3},
+                 {"OFF 8 6 12\n", true, 3},
+                 {"OFF8 6\n", true, 3},
+                 {"OFF\r\n8 6 0\r\n", true, 3},
+                 {"NOFF\n8 6 0\n", true, 6},
+                 {"STOFF\n8 6 0\n", true, 5},
+                 {"STNOFF\n8 6 0\n", true, 8},
+                 {"NSTOFF\n8 6 0\n", true, 8},
+                 {"COFF\n8 6 0\n", false, 0},  // colours: scaled for the whole file
+                 {"OFF BINARY\n", false, 0},
+                 {"# a comment\nOFF\n8 6 0\n", false, 0},
+                 {"OFF\n8 6 0 # counts\n", false, 0},
+                 {"OFF\n\n8 6 0\n", false, 0},
+                 {"4OFF\n8 6 0\n", false, 0},
+                 {"OFF\n8\n", false, 0},
+                 {"OFF\n-8 6 0\n", false, 0}};
+    for (const auto& c : cases) {
+        std::optional<VertexLines> lines = ascii_off_layout(c.text);
+        ASSERT_EQ(lines.has_value(), c.taken) << quoted(c.text);
+        if (!lines) continue;
+        EXPECT_EQ(lines->vertex_count, 8u) << c.text;
+        EXPECT_EQ(lines->header, c.text) << "the header runs through the counts' line";
+        ASSERT_EQ(lines->props.size(), c.values) << c.text;
+        EXPECT_TRUE(lines->blockwise) << c.text;
+        const bool st = std::string_view(c.text).find("ST") != std::string_view::npos;
+        for (size_t k = 0; k < c.values; ++k)
+            EXPECT_EQ(lines->props[k].uv, st && k + 2 >= c.values) << c.text << " value " << k;
+    }
 }
 
 }  // namespace

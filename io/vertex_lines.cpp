@@ -1,6 +1,6 @@
-// The vertex lines of an ASCII PLY checked without building a mesh: a token at a time, or
+// The vertex lines of an ASCII PLY or OFF checked without building a mesh: a token at a time, or
 // (SSE2) 64 bytes at a time with the lines those blocks do not settle taken a token at a time.
-#include "io/ascii_ply_lines.h"
+#include "io/vertex_lines.h"
 
 #include <bit>
 #include <charconv>
@@ -17,12 +17,26 @@ bool is_ply_uv_name(const std::string& n) {
            n == "texture_v" || n == "texture_t";
 }
 
-std::optional<AsciiPly> ascii_ply_layout(std::string_view file) {
+// Marks the properties blockwise when every one is real and the texture coordinates, if
+// any, come last.
+void set_blockwise(VertexLines& lines) {
+    bool uvs = false, trailing = true;
+    for (const VertexLines::Prop& prop : lines.props) {
+        if (prop.uv)
+            uvs = true;
+        else if (uvs)
+            trailing = false;
+        if (!prop.real) trailing = false;
+    }
+    lines.blockwise = trailing;
+}
+
+std::optional<VertexLines> ascii_ply_layout(std::string_view file) {
     size_t end = file.find("\nend_header");
     if (!file.starts_with("ply") || end == std::string::npos) return std::nullopt;
     end = file.find('\n', end + 1);
     if (end == std::string::npos) return std::nullopt;
-    AsciiPly ply;
+    VertexLines ply;
     ply.header.assign(file.substr(0, end + 1));
     std::istringstream lines(ply.header);
     std::string line;
@@ -59,7 +73,7 @@ std::optional<AsciiPly> ascii_ply_layout(std::string_view file) {
                         {"int32", INT32_MIN, INT32_MAX},
                         {"uint", 0, UINT32_MAX},
                         {"uint32", 0, UINT32_MAX}};
-            AsciiPly::Prop prop{false, 0, 0, is_ply_uv_name(b)};
+            VertexLines::Prop prop{false, 0, 0, is_ply_uv_name(b)};
             if (a == "float" || a == "float32" || a == "double" || a == "float64") {
                 prop.real = true;
             } else {
@@ -72,18 +86,57 @@ std::optional<AsciiPly> ascii_ply_layout(std::string_view file) {
         }
     }
     if (!ascii || element < 2 || ply.props.empty()) return std::nullopt;
-    // Blockwise: real values only, the texture coordinates last on the line.
-    size_t uvs = 0;
-    bool trailing = true;
-    for (const AsciiPly::Prop& prop : ply.props) {
-        if (prop.uv)
-            ++uvs;
-        else if (uvs > 0)
-            trailing = false;
-        if (!prop.real) trailing = false;
-    }
-    ply.blockwise = trailing;
+    set_blockwise(ply);
     return ply;
+}
+
+std::optional<VertexLines> ascii_off_layout(std::string_view file) {
+    // The keyword first in the file, as io/off_reader.cpp spells it ([ST][N]OFF: colours,
+    // whose scale the reader decides for the whole file, and 4OFF/nOFF are left to it).
+    size_t i = 0;
+    bool texcoords = false, normals = false;
+    for (;;) {
+        const std::string_view rest = file.substr(i);
+        if (rest.starts_with("OFF")) break;
+        if (rest.starts_with("ST") && !texcoords) {
+            texcoords = true, i += 2;
+        } else if (rest.starts_with("N") && !normals) {
+            normals = true, ++i;
+        } else {
+            return std::nullopt;
+        }
+    }
+    i += 3;
+    // Then the counts, on the keyword's line or the next one, alone on their line.
+    auto line_end = [&](size_t from) { return file.find('\n', from); };
+    size_t end = line_end(i);
+    if (end == std::string::npos) return std::nullopt;
+    std::string_view counts = file.substr(i, end - i);
+    if (counts.find_first_not_of(" \t\r") == std::string_view::npos) {
+        const size_t from = end + 1;
+        end = line_end(from);
+        if (end == std::string::npos) return std::nullopt;
+        counts = file.substr(from, end - from);
+    }
+    std::istringstream words{std::string(counts)};
+    std::string v, f, e, more;
+    words >> v >> f >> e >> more;
+    auto count = [](const std::string& s, uint64_t& n) {
+        auto r = std::from_chars(s.data(), s.data() + s.size(), n);
+        return r.ec == std::errc() && r.ptr == s.data() + s.size();
+    };
+    uint64_t vertices = 0, faces = 0, edges = 0;
+    if (!count(v, vertices) || !count(f, faces) || (!e.empty() && !count(e, edges)) ||
+        !more.empty() || vertices > UINT32_MAX || faces > UINT32_MAX)
+        return std::nullopt;
+    VertexLines lines;
+    lines.header.assign(file.substr(0, end + 1));
+    lines.vertex_count = vertices;
+    const size_t values = 3 + (normals ? 3 : 0) + (texcoords ? 2 : 0);
+    for (size_t k = 0; k < values; ++k)
+        lines.props.push_back({true, 0, 0, texcoords && k + 2 >= values});
+    set_blockwise(lines);
+    return lines;
 }
 
 namespace {
@@ -94,7 +147,8 @@ thread_local uint64_t lines_by_token = 0;
 // decimal digits (at most 9) in its range, or a float's [sign] digits [. digits]
 // [e [sign] 1-2 digits] below 1e30 in magnitude. io/ply_reader.cpp reads every such token
 // (finite, in range); anything else is left to it (false). The text ends in a '\0'.
-[[gnu::always_inline]] inline bool take_plain_number(const char*& p, const AsciiPly::Prop& prop) {
+[[gnu::always_inline]] inline bool take_plain_number(const char*& p,
+                                                     const VertexLines::Prop& prop) {
     auto digit = [](char c) { return unsigned(c - '0') < 10; };
     auto ends = [](char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r'; };
     const char* q = p;
@@ -140,9 +194,9 @@ thread_local uint64_t lines_by_token = 0;
 // One vertex line from p, a token at a time: where the next line starts, or null. With
 // `uv_tokens`, each texture coordinate token goes to `uv`.
 template <bool uv_tokens>
-[[gnu::always_inline]] inline const char* take_line(const char* p, const AsciiPly& ply,
+[[gnu::always_inline]] inline const char* take_line(const char* p, const VertexLines& ply,
                                                     UvText& uv) {
-    for (const AsciiPly::Prop& prop : ply.props) {
+    for (const VertexLines::Prop& prop : ply.props) {
         while (*p == ' ' || *p == '\t') ++p;
         const char* token = p;
         if (!take_plain_number(p, prop)) return nullptr;
@@ -231,12 +285,12 @@ inline unsigned nth_highest(uint64_t mask, size_t n) {
 // token at a time, which decides it. The texture coordinates, the last properties, are the
 // line from the first one's token start (the uvs-th last) through the '\n'.
 template <Classes (*classify)(const char*)>
-inline const char* blockwise(const char* p, const char* end, const AsciiPly& ply, UvText& uv) {
+inline const char* blockwise(const char* p, const char* end, const VertexLines& ply, UvText& uv) {
     const uint64_t want = ply.vertex_count;
     if (want == 0) return p;
     const size_t tokens_per_line = ply.props.size();
     size_t uvs = 0;
-    for (const AsciiPly::Prop& prop : ply.props) uvs += prop.uv;
+    for (const VertexLines::Prop& prop : ply.props) uvs += prop.uv;
     // Each mask's last bit in the previous block (the byte before p ends the header's line).
     uint64_t last_sep = 1, last_sep_minus = 1, last_minus = 0, last_cr = 0, last_lone_dot = 0;
     uint64_t last_dot = 0, last_token = 0;
@@ -314,11 +368,11 @@ inline const char* blockwise(const char* p, const char* end, const AsciiPly& ply
 // The same walk with AVX2 and popcnt, on the machines that have them.
 [[gnu::target("avx2,popcnt"), gnu::flatten]] const char* blockwise_avx2(const char* p,
                                                                         const char* end,
-                                                                        const AsciiPly& ply,
+                                                                        const VertexLines& ply,
                                                                         UvText& uv) {
     return blockwise<classify_avx2>(p, end, ply, uv);
 }
-[[gnu::flatten]] const char* blockwise_sse2(const char* p, const char* end, const AsciiPly& ply,
+[[gnu::flatten]] const char* blockwise_sse2(const char* p, const char* end, const VertexLines& ply,
                                             UvText& uv) {
     return blockwise<classify_sse2>(p, end, ply, uv);
 }
@@ -327,13 +381,13 @@ inline const char* blockwise(const char* p, const char* end, const AsciiPly& ply
 
 }  // namespace
 
-const char* take_vertex_lines_by_token(const char* p, const AsciiPly& ply, UvText& uv) {
+const char* take_vertex_lines_by_token(const char* p, const VertexLines& ply, UvText& uv) {
     for (uint64_t v = 0; v < ply.vertex_count && p; ++v) p = take_line<true>(p, ply, uv);
     return p;
 }
 
-const char* take_vertex_lines(const char* p, [[maybe_unused]] const char* end, const AsciiPly& ply,
-                              UvText& uv, [[maybe_unused]] Blocks blocks) {
+const char* take_vertex_lines(const char* p, [[maybe_unused]] const char* end,
+                              const VertexLines& ply, UvText& uv, [[maybe_unused]] Blocks blocks) {
     lines_by_token = 0;
 #if defined(__SSE2__)
     if (ply.blockwise) {
