@@ -300,82 +300,31 @@ std::optional<VertexLines> text_layout(const std::string& extension, std::string
     return std::nullopt;
 }
 
-// Whole files read into buffers that the checks of one load share: a fresh buffer for each
-// file would be page-faulted in and zero-filled again, and one kept per thread would stay
-// for the whole bake. Each file is followed by kPadding zero bytes (take_vertex_lines reads
-// 64-byte blocks).
-class FileBuffers {
-public:
+// Pose 0's whole file, then 64 zero bytes (take_vertex_lines reads 64-byte blocks), or
+// nothing.
+struct WholeFile {
     static constexpr size_t kPadding = 64;
-    struct Buffer {
-        std::unique_ptr<char[]> bytes;
-        size_t capacity = 0;
-    };
-    // A file's text in a buffer of the pool, handed back when it goes.
-    class Text {
-    public:
-        Text(FileBuffers& pool, Buffer buffer, size_t size)
-            : pool_(pool), buffer_(std::move(buffer)), size_(size) {}
-        ~Text() { pool_.give_back(std::move(buffer_)); }
-        Text(const Text&) = delete;
-        Text& operator=(const Text&) = delete;
-        std::string_view view() const { return {buffer_.bytes.get(), size_}; }
-
-    private:
-        FileBuffers& pool_;
-        Buffer buffer_;
-        size_t size_;
-    };
-
-    // The file at `path`, or nothing.
-    std::optional<Text> read(const std::string& path) {
-        Fd file(path);
-        struct stat st;
-        if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
-        const size_t size = size_t(st.st_size);
-        Buffer b = take(size + kPadding);
-        if (!read_at(file.fd, b.bytes.get(), size, 0)) {
-            give_back(std::move(b));
-            return std::nullopt;
-        }
-        std::memset(b.bytes.get() + size, 0, kPadding);
-        return std::optional<Text>(std::in_place, *this, std::move(b), size);
-    }
-
-    // Frees the buffers handed back.
-    void release() {
-        std::lock_guard<std::mutex> lock(mutex_);
-        free_.clear();
-    }
-
-private:
-    Buffer take(size_t n) {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (!free_.empty()) {
-                Buffer b = std::move(free_.back());
-                free_.pop_back();
-                if (b.capacity >= n) return b;
-            }
-        }
-        return Buffer{std::unique_ptr<char[]>(new char[n]), n};
-    }
-    void give_back(Buffer b) {
-        if (!b.bytes) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        free_.push_back(std::move(b));
-    }
-
-    std::mutex mutex_;
-    std::vector<Buffer> free_;
+    std::unique_ptr<char[]> bytes;
+    std::string_view text;
 };
+std::optional<WholeFile> read_whole(const std::string& path) {
+    Fd file(path);
+    struct stat st;
+    if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+    const size_t size = size_t(st.st_size);
+    WholeFile whole{std::unique_ptr<char[]>(new char[size + WholeFile::kPadding]), {}};
+    if (!read_at(file.fd, whole.bytes.get(), size, 0)) return std::nullopt;
+    std::memset(whole.bytes.get() + size, 0, WholeFile::kPadding);
+    whole.text = std::string_view(whole.bytes.get(), size);
+    return whole;
+}
 
-std::optional<AsciiFirst> ascii_first(const std::string& path, FileBuffers& buffers) {
+std::optional<AsciiFirst> ascii_first(const std::string& path) {
     const std::string extension = lower_extension(path);
     if (extension != ".ply" && extension != ".off") return std::nullopt;
-    std::optional<FileBuffers::Text> whole = buffers.read(path);
+    std::optional<WholeFile> whole = read_whole(path);
     if (!whole) return std::nullopt;
-    const std::string_view file = whole->view();
+    const std::string_view file = whole->text;
     std::optional<VertexLines> lines = text_layout(extension, file);
     if (!lines) return std::nullopt;
     AsciiFirst first{extension, std::move(*lines), {}, {}};
@@ -392,18 +341,62 @@ std::optional<AsciiFirst> ascii_first(const std::string& path, FileBuffers& buff
 // vertex lines of plain numbers with pose 0's texture coordinate text, and pose 0's tail
 // byte for byte: its counts, faces, texture coordinates, materials and colour properties
 // are pose 0's, and every vertex value reads (its positions are read when it enters the
-// window).
-bool same_ascii_pose(const std::string& path, const AsciiFirst& first, FileBuffers& buffers) {
+// window). Read a chunk at a time into the thread's buffer, which stays in cache.
+bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
     if (lower_extension(path) != first.extension) return false;
-    std::optional<FileBuffers::Text> whole = buffers.read(path);
-    if (!whole || !whole->view().starts_with(first.lines.header)) return false;
-    const std::string_view file = whole->view();
-    const char* end = file.data() + file.size();
+    Fd file(path);
+    struct stat st;
+    if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return false;
+    const uint64_t size = uint64_t(st.st_size);
+    const VertexLines& lines = first.lines;
+    if (size < lines.header.size() + first.tail.size()) return false;
+    constexpr size_t kChunk = size_t(1) << 20, kPadding = 64;
+    // A '\n' before the buffer: the walk looks back from a line's start.
+    char* buffer = scratch(1 + kChunk + kPadding) + 1;
+    buffer[-1] = '\n';
+    uint64_t at = 0;  // the file offset of buffer[0]
+    size_t have = 0, pos = 0;
+    // Moves [pos, have) to the front and reads after it; false when nothing more can be read.
+    auto refill = [&]() {
+        const size_t left = have - pos;
+        std::memmove(buffer, buffer + pos, left);
+        at += pos, pos = 0, have = left;
+        const size_t n = size_t(std::min<uint64_t>(kChunk - have, size - (at + have)));
+        if (n == 0 || !read_at(file.fd, buffer + have, n, at + have)) return false;
+        have += n;
+        std::memset(buffer + have, 0, kPadding);
+        return true;
+    };
+    if (!refill() || have < lines.header.size() ||
+        std::memcmp(buffer, lines.header.data(), lines.header.size()) != 0)
+        return false;
+    pos = lines.header.size();
     UvText uv = UvText::compare(first.uvs);
-    const char* tail =
-        take_vertex_lines(file.data() + first.lines.header.size(), end, first.lines, uv);
-    return tail && uv.complete() && size_t(end - tail) == first.tail.size() &&
-           std::memcmp(tail, first.tail.data(), first.tail.size()) == 0;
+    for (uint64_t taken = 0; taken < lines.vertex_count;) {
+        const void* nl = have > pos ? memrchr(buffer + pos, '\n', have - pos) : nullptr;
+        if (nl) {
+            const char* end = static_cast<const char*>(nl) + 1;
+            uint64_t n = 0;
+            const char* stop =
+                take_vertex_lines(buffer + pos, end, lines.vertex_count - taken, lines, uv, n);
+            if (!stop) return false;
+            taken += n, pos = size_t(stop - buffer);
+            if (taken == lines.vertex_count) break;
+        }
+        if (!refill()) return false;  // the file ends, or a line longer than a chunk
+    }
+    // The tail: what is left of the buffer, then the rest of the file, against pose 0's.
+    if (!uv.complete() || size - (at + pos) != first.tail.size()) return false;
+    size_t compared = have - pos;
+    if (std::memcmp(buffer + pos, first.tail.data(), compared) != 0) return false;
+    while (compared < first.tail.size()) {
+        const size_t n = std::min(kChunk, first.tail.size() - compared);
+        if (!read_at(file.fd, buffer, n, at + have) ||
+            std::memcmp(buffer, first.tail.data() + compared, n) != 0)
+            return false;
+        compared += n, have += n;
+    }
+    return true;
 }
 
 // How to take positions (and colours) straight out of the vertex records of a binary PLY
@@ -599,8 +592,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     // every other pose's face bytes are compared with them, one file per thread.
     std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
     std::optional<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
-    FileBuffers buffers;                    // for ASCII poses, freed after the check
-    if (!first_faces && p > 1) first_ascii = ascii_first(paths[0], buffers);
+    if (!first_faces && p > 1) first_ascii = ascii_first(paths[0]);
     Mesh mesh;
     std::exception_ptr first_error;
     std::vector<char> same_bytes(p, 0);
@@ -610,12 +602,11 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
                 mesh = read_mesh(paths[0]);
             else
                 same_bytes[k] = (first_faces && same_face_bytes(paths[k], *first_faces)) ||
-                                (first_ascii && same_ascii_pose(paths[k], *first_ascii, buffers));
+                                (first_ascii && same_ascii_pose(paths[k], *first_ascii));
         } catch (...) {
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }
     });
-    buffers.release();
     if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     // Texture files resolve against each pose's folder: a pose elsewhere is compared whole.

@@ -285,8 +285,9 @@ inline unsigned nth_highest(uint64_t mask, size_t n) {
 // token at a time, which decides it. The texture coordinates, the last properties, are the
 // line from the first one's token start (the uvs-th last) through the '\n'.
 template <Classes (*classify)(const char*)>
-inline const char* blockwise(const char* p, const char* end, const VertexLines& ply, UvText& uv) {
-    const uint64_t want = ply.vertex_count;
+inline const char* blockwise(const char* p, const char* end, uint64_t want, const VertexLines& ply,
+                             UvText& uv, uint64_t& taken) {
+    taken = 0;
     if (want == 0) return p;
     const size_t tokens_per_line = ply.props.size();
     size_t uvs = 0;
@@ -326,8 +327,9 @@ inline const char* blockwise(const char* p, const char* end, const VertexLines& 
         unsigned from = 0;  // the current line's first bit in this block
         for (uint64_t nl = c.nl; nl != 0; nl &= nl - 1) {
             const unsigned at = unsigned(std::countr_zero(nl));
-            const uint64_t range = bit_range(from, at);
             const char* next = q + at + 1;
+            if (next > end) return line;  // a line past `end`: left for the next call
+            const uint64_t range = bit_range(from, at);
             const uint64_t here = starts & range;
             const size_t here_count = size_t(std::popcount(here));
             if (line_bad || (bad & range) != 0 || line_tokens + here_count != tokens_per_line) {
@@ -347,7 +349,8 @@ inline const char* blockwise(const char* p, const char* end, const VertexLines& 
                                           : uv_start_before(next - 1, uvs);
                 if (!uv.take(from_uv, size_t(next - from_uv))) return nullptr;
             }
-            if (++lines == want) return next;
+            taken = ++lines;
+            if (lines == want) return next;
             line = next, line_bad = false, line_tokens = 0, before_starts = 0;
             from = at + 1;
         }
@@ -362,19 +365,18 @@ inline const char* blockwise(const char* p, const char* end, const VertexLines& 
         last_cr = c.cr >> 63, last_lone_dot = lone_dot >> 63, last_dot = c.dot >> 63;
         last_token = token >> 63;
     }
-    return nullptr;  // the file ends within the vertex lines
+    return line;  // `end` reached
 }
 
 // The same walk with AVX2 and popcnt, on the machines that have them.
-[[gnu::target("avx2,popcnt"), gnu::flatten]] const char* blockwise_avx2(const char* p,
-                                                                        const char* end,
-                                                                        const VertexLines& ply,
-                                                                        UvText& uv) {
-    return blockwise<classify_avx2>(p, end, ply, uv);
+[[gnu::target("avx2,popcnt"), gnu::flatten]] const char* blockwise_avx2(
+    const char* p, const char* end, uint64_t want, const VertexLines& ply, UvText& uv,
+    uint64_t& taken) {
+    return blockwise<classify_avx2>(p, end, want, ply, uv, taken);
 }
-[[gnu::flatten]] const char* blockwise_sse2(const char* p, const char* end, const VertexLines& ply,
-                                            UvText& uv) {
-    return blockwise<classify_sse2>(p, end, ply, uv);
+[[gnu::flatten]] const char* blockwise_sse2(const char* p, const char* end, uint64_t want,
+                                            const VertexLines& ply, UvText& uv, uint64_t& taken) {
+    return blockwise<classify_sse2>(p, end, want, ply, uv, taken);
 }
 
 #endif
@@ -386,18 +388,29 @@ const char* take_vertex_lines_by_token(const char* p, const VertexLines& ply, Uv
     return p;
 }
 
-const char* take_vertex_lines(const char* p, [[maybe_unused]] const char* end,
-                              const VertexLines& ply, UvText& uv, [[maybe_unused]] Blocks blocks) {
+const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
+                              const VertexLines& ply, UvText& uv, uint64_t& taken,
+                              [[maybe_unused]] Blocks blocks) {
     lines_by_token = 0;
 #if defined(__SSE2__)
     if (ply.blockwise) {
         static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
-        return avx2 && blocks == Blocks::fastest ? blockwise_avx2(p, end, ply, uv)
-                                                 : blockwise_sse2(p, end, ply, uv);
+        return avx2 && blocks == Blocks::fastest ? blockwise_avx2(p, end, count, ply, uv, taken)
+                                                 : blockwise_sse2(p, end, count, ply, uv, taken);
     }
 #endif
-    lines_by_token = ply.vertex_count;
-    return take_vertex_lines_by_token(p, ply, uv);
+    for (taken = 0; taken < count && p < end; ++taken) {
+        ++lines_by_token;
+        if (!(p = take_line<true>(p, ply, uv))) return nullptr;
+    }
+    return p;
+}
+
+const char* take_vertex_lines(const char* p, const char* end, const VertexLines& ply, UvText& uv,
+                              Blocks blocks) {
+    uint64_t taken = 0;
+    p = take_vertex_lines(p, end, ply.vertex_count, ply, uv, taken, blocks);
+    return taken == ply.vertex_count ? p : nullptr;
 }
 
 uint64_t vertex_lines_by_token() {

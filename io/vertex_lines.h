@@ -56,15 +56,20 @@ public:
         if (n > ref_->size() - at_) return false;
         // A line's few bytes, compared 8 at a time inline (a call to memcmp costs more).
         const char* r = ref_->data() + at_;
-        size_t i = 0;
-        for (; i + 8 <= n; i += 8) {
-            uint64_t a, b;
-            std::memcpy(&a, from + i, 8);
-            std::memcpy(&b, r + i, 8);
-            if (a != b) return false;
+        auto differ = [](const char* a, const char* b) {
+            uint64_t x, y;
+            std::memcpy(&x, a, 8);
+            std::memcpy(&y, b, 8);
+            return x != y;
+        };
+        if (n >= 8) {
+            for (size_t i = 0; i + 8 < n; i += 8)
+                if (differ(from + i, r + i)) return false;
+            if (differ(from + n - 8, r + n - 8)) return false;  // the last 8, overlapping
+        } else {
+            for (size_t i = 0; i < n; ++i)
+                if (from[i] != r[i]) return false;
         }
-        for (; i < n; ++i)
-            if (from[i] != r[i]) return false;
         at_ += n;
         return true;
     }
@@ -90,12 +95,21 @@ private:
 };
 
 // Walks ply.vertex_count vertex lines from p: each exactly the properties' plain numbers
-// (blanks between, a '\r' before the '\n' allowed), the texture coordinates handed to `uv`. Returns
-// where the tail starts, or null when a line is not so or `uv` says no. The text must be readable
-// for 64 bytes past `end`, and hold a '\0' at `end`. `blocks`: the classifier for a blockwise
-// layout, the fastest this CPU has (AVX2) unless the tests ask for the baseline one (SSE2).
+// (blanks between, a '\r' before the '\n' allowed), the texture coordinates handed to `uv`.
+// Returns where the tail starts, or null when a line is not so, `uv` says no or the text
+// ends first. The text must be readable for 64 bytes past `end`, and hold a '\0' at `end`.
+// `blocks`: the classifier for a blockwise layout, the fastest this CPU has (AVX2) unless
+// the tests ask for the baseline one (SSE2).
 enum class Blocks { fastest, sse2 };
 const char* take_vertex_lines(const char* p, const char* end, const VertexLines& ply, UvText& uv,
+                              Blocks blocks = Blocks::fastest);
+
+// The same walk over part of a file: at most `count` lines, none whose '\n' is past `end`
+// (just after a '\n', 64 readable bytes after it; the byte before p a '\n'). Returns where
+// it stopped and sets `taken`, or null when a line is not so or `uv` says no. Called again
+// from there with the next part, it goes on as if the text were whole.
+const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
+                              const VertexLines& ply, UvText& uv, uint64_t& taken,
                               Blocks blocks = Blocks::fastest);
 
 // The same walk a token at a time, for any layout: what take_vertex_lines falls back to

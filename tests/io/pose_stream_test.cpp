@@ -356,6 +356,75 @@ void expect_edits_give_load_poses_verdict(const std::string& name, const std::st
     EXPECT_LT(errors, 390) << name;
 }
 
+// A text pose is read a 1 MiB chunk at a time: edits around the chunk boundaries, late
+// texture coordinates and late faces get load_poses' verdict, and the unedited poses are
+// compared, not parsed.
+TEST(PoseStream, AsciiPosesAreCheckedAcrossChunks) {
+    const std::string dir = scratch_dir("stream_ascii_chunks");
+    const int n = 60000;  // 3.6 MB in all
+    std::string text = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(n) +
+                       "\nproperty float x\nproperty float y\nproperty float z\n"
+                       "property float s\nproperty float t\nelement face " +
+                       std::to_string(n / 2 - 1) +
+                       "\nproperty list uchar uint vertex_indices\nend_header\n";
+    char line[160];
+    for (int i = 0; i < n; ++i) {
+        std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f\n", 0.001 * i, -0.5 + 1e-5 * i,
+                      (i % 97) * 0.01, (i % 200) / 200.0, (i / 200) / 300.0);
+        text += line;
+    }
+    const size_t faces_at = text.size();
+    for (int i = 0; i + 3 < n; i += 2) {
+        std::snprintf(line, sizeof line, "4 %d %d %d %d\n", i, i + 1, i + 3, i + 2);
+        text += line;
+    }
+    ASSERT_GT(text.size(), size_t(3) << 20);
+    std::vector<std::string> paths = {dir + "/p0.ply", dir + "/p1.ply", dir + "/p2.ply"};
+    for (const std::string& path : paths) write_file(path, text);
+    ThreadPool pool(2);
+    {
+        std::vector<std::string> warnings;
+        EXPECT_EQ(load_poses_streamed(paths, pool, warnings).streamed_checked_whole, 0u);
+    }
+    auto verdicts = [&](const std::string& edited, const char* what) {
+        write_file(paths[1], edited);
+        const std::string held = load_error(load_poses, paths, pool);
+        EXPECT_EQ(held, load_error(load_poses_streamed, paths, pool)) << what;
+        return held;
+    };
+    // A byte changed on each side of the ends of the check's first three reads (each 1 MiB
+    // from the start of the line the previous one cut), to another digit, a letter and a blank.
+    size_t read_from = 0;
+    for (int boundary = 0; boundary < 3; ++boundary) {
+        const size_t read_end = read_from + (size_t(1) << 20);
+        for (long delta = -3; delta <= 3; ++delta) {
+            const size_t at = read_end + size_t(delta);
+            for (char c : {'7', 'x', ' '}) {
+                std::string edited = text;
+                if (edited[at] == '\n') continue;
+                edited[at] = edited[at] == c ? '3' : c;
+                verdicts(edited, "edit near a chunk boundary");
+            }
+        }
+        read_from = text.rfind('\n', read_end - 1) + 1;
+    }
+    // A late vertex's t changed, a late face turned, a line removed: each load_poses' error.
+    {
+        std::string edited = text;
+        const size_t last = edited.rfind('\n', faces_at - 2);  // the last vertex line
+        edited[faces_at - 3] = edited[faces_at - 3] == '1' ? '2' : '1';
+        EXPECT_NE(verdicts(edited, "late UV").find("texture coordinates of vertex"),
+                  std::string::npos);
+        edited = text;
+        edited.erase(last + 1, faces_at - last - 1);  // the last vertex line goes
+        EXPECT_NE(verdicts(edited, "a line fewer"), "no error");
+        edited = text;
+        const size_t face = edited.rfind("4 ");
+        edited.replace(face, std::string::npos, "4 1 0 2 3\n");
+        EXPECT_NE(verdicts(edited, "late face").find("differs"), std::string::npos);
+    }
+}
+
 TEST(PoseStream, AsciiEditsGiveLoadPosesVerdict) {
     // Colours (integers, range-checked): token by token.
     std::string text =

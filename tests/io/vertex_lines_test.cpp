@@ -9,6 +9,7 @@
 #include "io/mesh_reader.h"
 
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <string>
 
@@ -268,6 +269,59 @@ TEST(VertexLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
         same += w.blocks == w.by_token;
     }
     EXPECT_GT(same, 1800);
+}
+
+// The walk in pieces (cut after random newlines, each piece copied to the front of a buffer
+// as the check reads a file) takes the lines the whole walk takes, with the same verdict.
+TEST(VertexLines, PiecewiseWalksEqualTheWholeOne) {
+    std::mt19937 rng(17);
+    const std::vector<std::string> props = {"x", "y", "z", "s", "t"};
+    const size_t m = 400;
+    for (int i = 0; i < 300; ++i) {
+        const Style style = Style(i % 3);
+        const std::string lines = vertex_lines(m, props.size(), style, rng);
+        const std::string base = header(props, m) + lines + "3 0 1 2\n";
+        std::optional<VertexLines> ply = ascii_ply_layout(base);
+        ASSERT_TRUE(ply);
+        const Text first(base);
+        std::string uvs;
+        UvText collect = UvText::collect(uvs);
+        ASSERT_TRUE(
+            take_vertex_lines(first.begin() + ply->header.size(), first.end(), *ply, collect));
+        const std::string s = i % 2 ? edited(base, ply->header.size(), rng) : base;
+        const Text text(s);
+        const Walks whole = walk(text, *ply, &uvs, nullptr);
+
+        UvText uv = UvText::compare(uvs);
+        std::string buffer(1 + 64 + s.size() + 64, '\0');
+        buffer[0] = '\n';
+        size_t pos = ply->header.size();  // in s
+        uint64_t taken = 0;
+        bool failed = false;
+        while (taken < m && !failed) {
+            // The next piece: through a random newline ahead (or the end of s).
+            size_t cut = pos + 1 + rng() % 300;
+            cut = cut >= s.size() ? s.size() : s.find('\n', cut);
+            cut = cut == std::string::npos ? s.size() : cut + 1;
+            std::memcpy(&buffer[1], s.data() + pos, cut - pos);
+            std::memset(&buffer[1 + cut - pos], 0, 64);
+            uint64_t n = 0;
+            const char* stop =
+                take_vertex_lines(&buffer[1], &buffer[1] + (cut - pos), m - taken, *ply, uv, n);
+            if (!stop) {
+                failed = true;
+                break;
+            }
+            taken += n;
+            pos += size_t(stop - &buffer[1]);
+            if (cut == s.size() && taken < m) failed = true;  // the text ended first
+        }
+        const bool ok = !failed && taken == m && uv.complete();
+        ASSERT_EQ(ok, whole.blocks != nullptr) << "text " << i;
+        if (ok) {
+            EXPECT_EQ(pos, size_t(whole.blocks - text.begin())) << "text " << i;
+        }
+    }
 }
 
 // Integer properties (colours) are range-checked token by token: no blocks.
