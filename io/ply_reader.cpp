@@ -12,51 +12,19 @@
 
 #include "core/error.h"
 #include "io/mesh_reader.h"
+#include "io/ply_types.h"
 #include "io/text_scan.h"
 
 namespace kb {
 namespace {
 
-enum class Type : uint8_t { i8, u8, i16, u16, i32, u32, f32, f64 };
-
-size_t type_size(Type t) {
-    static const size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
-    return sizes[size_t(t)];
-}
-bool is_integer(Type t) {
-    return t != Type::f32 && t != Type::f64;
-}
-const char* type_name(Type t) {
-    static const char* names[] = {"char", "uchar", "short", "ushort",
-                                  "int",  "uint",  "float", "double"};
-    return names[size_t(t)];
-}
-int64_t type_min(Type t) {
-    static const int64_t mins[] = {INT8_MIN, 0, INT16_MIN, 0, INT32_MIN, 0, 0, 0};
-    return mins[size_t(t)];
-}
-int64_t type_max(Type t) {
-    static const int64_t maxs[] = {INT8_MAX,  UINT8_MAX,  INT16_MAX, UINT16_MAX,
-                                   INT32_MAX, UINT32_MAX, 0,         0};
-    return maxs[size_t(t)];
-}
-bool parse_type(std::string_view s, Type& t) {
-    static const struct {
-        const char* name;
-        Type type;
-    } table[] = {{"char", Type::i8},    {"int8", Type::i8},     {"uchar", Type::u8},
-                 {"uint8", Type::u8},   {"short", Type::i16},   {"int16", Type::i16},
-                 {"ushort", Type::u16}, {"uint16", Type::u16},  {"int", Type::i32},
-                 {"int32", Type::i32},  {"uint", Type::u32},    {"uint32", Type::u32},
-                 {"float", Type::f32},  {"float32", Type::f32}, {"double", Type::f64},
-                 {"float64", Type::f64}};
-    for (const auto& e : table)
-        if (s == e.name) {
-            t = e.type;
-            return true;
-        }
-    return false;
-}
+using ply::is_integer;
+using ply::parse_type;
+using ply::Type;
+using ply::type_max;
+using ply::type_min;
+using ply::type_name;
+using ply::type_size;
 
 // What a property means to keybake; everything else is read and dropped.
 enum class Role : uint8_t {

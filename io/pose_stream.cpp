@@ -22,6 +22,7 @@
 #include "io/inputs.h"
 #include "io/mesh_reader.h"
 #include "io/paths.h"
+#include "io/ply_types.h"
 #include "io/vertex_lines.h"
 
 namespace kb {
@@ -76,22 +77,13 @@ struct PlyLayout {
     std::vector<std::pair<uint32_t, uint32_t>> uv_fields;
     // Every scalar property of the vertex element: name, type, offset in the record.
     struct Field {
-        std::string name, type;
+        std::string name;
+        ply::Type type;
         uint32_t offset;
     };
     std::vector<Field> vertex_fields;
     bool little_endian = false;
 };
-
-int ply_type_size(const std::string& t) {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" ||
-        t == "float32")
-        return 4;
-    if (t == "double" || t == "float64") return 8;
-    return 0;
-}
 
 // Nothing for a file that is not such a PLY (ASCII, a list before the faces, no face
 // element, no end_header in the first MiB): it is then read whole.
@@ -177,11 +169,12 @@ std::optional<PlyLayout> binary_ply_layout(int fd) {
             if (type == "list") {
                 lists = true;
             } else {
-                int size = ply_type_size(type);
-                if (size == 0 || stride > 65536) return std::nullopt;
+                ply::Type t;
+                if (!ply::parse_type(type, t) || stride > 65536) return std::nullopt;
+                const uint32_t size = uint32_t(ply::type_size(t));
                 words >> name;
-                if (is_ply_uv_name(name)) uvs.emplace_back(uint32_t(stride), uint32_t(size));
-                fields.push_back({name, type, uint32_t(stride)});
+                if (is_ply_uv_name(name)) uvs.emplace_back(uint32_t(stride), size);
+                fields.push_back({name, t, uint32_t(stride)});
                 stride += uint64_t(size);
             }
         }
@@ -421,11 +414,11 @@ struct VertexDecoder {
                                          {"green", "diffuse_green"},
                                          {"blue", "diffuse_blue"},
                                          {"alpha", "diffuse_alpha"}};
-        std::string color_type;
+        std::optional<ply::Type> color_type;
         for (const PlyLayout::Field& f : layout.vertex_fields) {
             for (int c = 0; c < 3; ++c)
                 if (f.name == xyz_names[c] && !seen_xyz[c]) {
-                    if (f.type != "float" && f.type != "float32") return std::nullopt;
+                    if (f.type != ply::Type::f32) return std::nullopt;
                     seen_xyz[c] = true;
                     d.xyz[c] = f.offset;
                 }
@@ -434,7 +427,7 @@ struct VertexDecoder {
                     !seen_color[c]) {
                     seen_color[c] = true;
                     if (!colors) continue;
-                    if (!color_type.empty() && f.type != color_type) return std::nullopt;
+                    if (color_type && f.type != *color_type) return std::nullopt;
                     color_type = f.type;
                     d.color[c] = int(f.offset);
                 }
@@ -442,9 +435,9 @@ struct VertexDecoder {
         if (!seen_xyz[0] || !seen_xyz[1] || !seen_xyz[2]) return std::nullopt;
         if (colors) {
             if (d.color[0] < 0 || d.color[1] < 0 || d.color[2] < 0) return std::nullopt;
-            if (color_type == "uchar" || color_type == "uint8")
+            if (color_type == ply::Type::u8)
                 d.color_bytes = true;
-            else if (color_type != "float" && color_type != "float32")
+            else if (color_type != ply::Type::f32)
                 return std::nullopt;
         }
         return d;

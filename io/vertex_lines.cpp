@@ -10,6 +10,8 @@
 #include <immintrin.h>
 #endif
 
+#include "io/ply_types.h"
+
 namespace kb {
 
 bool is_ply_uv_name(const std::string& n) {
@@ -58,31 +60,10 @@ std::optional<VertexLines> ascii_ply_layout(std::string_view file) {
                 if (r.ec != std::errc() || r.ptr != b.data() + b.size()) return std::nullopt;
             }
         } else if (w == "property" && element == 1) {
-            static const struct {
-                const char* name;
-                int64_t lo, hi;
-            } ints[] = {{"char", -128, 127},
-                        {"int8", -128, 127},
-                        {"uchar", 0, 255},
-                        {"uint8", 0, 255},
-                        {"short", -32768, 32767},
-                        {"int16", -32768, 32767},
-                        {"ushort", 0, 65535},
-                        {"uint16", 0, 65535},
-                        {"int", INT32_MIN, INT32_MAX},
-                        {"int32", INT32_MIN, INT32_MAX},
-                        {"uint", 0, UINT32_MAX},
-                        {"uint32", 0, UINT32_MAX}};
-            VertexLines::Prop prop{false, 0, 0, is_ply_uv_name(b)};
-            if (a == "float" || a == "float32" || a == "double" || a == "float64") {
-                prop.real = true;
-            } else {
-                bool known = false;
-                for (const auto& t : ints)
-                    if (a == t.name) prop.lo = t.lo, prop.hi = t.hi, known = true;
-                if (!known) return std::nullopt;  // a list, or a type left to the reader
-            }
-            ply.props.push_back(prop);
+            kb::ply::Type type;
+            if (!kb::ply::parse_type(a, type)) return std::nullopt;  // a list, or no type
+            ply.props.push_back({!kb::ply::is_integer(type), kb::ply::type_min(type),
+                                 kb::ply::type_max(type), is_ply_uv_name(b)});
         }
     }
     if (!ascii || element < 2 || ply.props.empty()) return std::nullopt;
