@@ -23,6 +23,7 @@
 #include "io/mesh_reader.h"
 #include "io/paths.h"
 #include "io/ply_types.h"
+#include "io/text_scan.h"
 #include "io/vertex_lines.h"
 
 namespace kb {
@@ -330,20 +331,15 @@ std::optional<AsciiFirst> ascii_first(const std::string& path) {
     return first;
 }
 
-// True when the pose at `path` is an ASCII PLY or OFF (as pose 0) with pose 0's header,
-// vertex lines of plain numbers with pose 0's texture coordinate text, and pose 0's tail
-// byte for byte: its counts, faces, texture coordinates, materials and colour properties
-// are pose 0's, and every vertex value reads (its positions are read when it enters the
-// window). Read a chunk at a time into the thread's buffer, which stays in cache.
-bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
-    if (lower_extension(path) != first.extension) return false;
-    Fd file(path);
-    struct stat st;
-    if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return false;
-    const uint64_t size = uint64_t(st.st_size);
-    const VertexLines& lines = first.lines;
-    if (size < lines.header.size() + first.tail.size()) return false;
-    constexpr size_t kChunk = size_t(1) << 20, kPadding = 64;
+// Walks the vertex lines of the text pose open at `fd` (`size` bytes, laid out as `lines`,
+// whose header it must begin with) a 256 KiB chunk at a time in the thread's buffer, which
+// stays in cache, handing each run of n lines it took to `take(from, to, n)`. Returns the
+// offset of the tail, or nothing when the header differs, a line is not so, `uv` or `take`
+// says no, or the file ends first.
+template <class Take>
+std::optional<uint64_t> walk_vertex_lines(int fd, uint64_t size, const VertexLines& lines,
+                                          UvText& uv, Take&& take) {
+    constexpr size_t kChunk = size_t(1) << 18, kPadding = 64;
     // A '\n' before the buffer: the walk looks back from a line's start.
     char* buffer = scratch(1 + kChunk + kPadding) + 1;
     buffer[-1] = '\n';
@@ -355,42 +351,106 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
         std::memmove(buffer, buffer + pos, left);
         at += pos, pos = 0, have = left;
         const size_t n = size_t(std::min<uint64_t>(kChunk - have, size - (at + have)));
-        if (n == 0 || !read_at(file.fd, buffer + have, n, at + have)) return false;
+        if (n == 0 || !read_at(fd, buffer + have, n, at + have)) return false;
         have += n;
         std::memset(buffer + have, 0, kPadding);
         return true;
     };
     if (!refill() || have < lines.header.size() ||
         std::memcmp(buffer, lines.header.data(), lines.header.size()) != 0)
-        return false;
+        return std::nullopt;
     pos = lines.header.size();
-    UvText uv = UvText::compare(first.uvs);
     for (uint64_t taken = 0; taken < lines.vertex_count;) {
         const void* nl = have > pos ? memrchr(buffer + pos, '\n', have - pos) : nullptr;
         if (nl) {
             const char* end = static_cast<const char*>(nl) + 1;
             uint64_t n = 0;
+            const char* from = buffer + pos;
             const char* stop =
-                take_vertex_lines(buffer + pos, end, lines.vertex_count - taken, lines, uv, n);
-            if (!stop) return false;
+                take_vertex_lines(from, end, lines.vertex_count - taken, lines, uv, n);
+            if (!stop || !take(from, stop, n)) return std::nullopt;
             taken += n, pos = size_t(stop - buffer);
             if (taken == lines.vertex_count) break;
         }
-        if (!refill()) return false;  // the file ends, or a line longer than a chunk
+        if (!refill()) return std::nullopt;  // the file ends, or a line longer than a chunk
     }
-    // The tail: what is left of the buffer, then the rest of the file, against pose 0's.
-    if (!uv.complete() || size - (at + pos) != first.tail.size()) return false;
-    size_t compared = have - pos;
-    if (std::memcmp(buffer + pos, first.tail.data(), compared) != 0) return false;
-    while (compared < first.tail.size()) {
-        const size_t n = std::min(kChunk, first.tail.size() - compared);
-        if (!read_at(file.fd, buffer, n, at + have) ||
-            std::memcmp(buffer, first.tail.data() + compared, n) != 0)
+    return at + pos;
+}
+
+// True when the pose at `path` is an ASCII PLY or OFF (as pose 0) with pose 0's header,
+// vertex lines of plain numbers with pose 0's texture coordinate text, and pose 0's tail
+// byte for byte: its counts, faces, texture coordinates, materials and colour properties
+// are pose 0's, and every vertex value reads (its positions are read when it enters the
+// window).
+bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
+    if (lower_extension(path) != first.extension) return false;
+    Fd file(path);
+    struct stat st;
+    if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return false;
+    const uint64_t size = uint64_t(st.st_size);
+    UvText uv = UvText::compare(first.uvs);
+    std::optional<uint64_t> tail = walk_vertex_lines(
+        file.fd, size, first.lines, uv, [](const char*, const char*, uint64_t) { return true; });
+    if (!tail || !uv.complete() || size - *tail != first.tail.size()) return false;
+    constexpr size_t kChunk = size_t(1) << 18;
+    char* chunk = scratch(kChunk);
+    for (size_t done = 0; done < first.tail.size(); done += kChunk) {
+        const size_t n = std::min(kChunk, first.tail.size() - done);
+        if (!read_at(file.fd, chunk, n, *tail + done) ||
+            std::memcmp(chunk, first.tail.data() + done, n) != 0)
             return false;
-        compared += n, have += n;
     }
     return true;
 }
+
+// How to take positions straight out of the vertex lines of a text pose laid out as pose 0
+// is (an ASCII PLY or OFF, checked before the first frame by its text), giving exactly what
+// its reader gives: each x, y and z token read by the reader's own number parser, rounded to
+// float. Unset when pose 0 is not such a file or colours blend (then every keyframe is read
+// by read_mesh).
+struct TextDecoder {
+    std::string extension;
+    VertexLines lines;
+    uint64_t tail_size = 0;
+
+    static std::optional<TextDecoder> make(AsciiFirst& first, bool colors) {
+        if (colors) return std::nullopt;
+        for (int c = 0; c < 3; ++c)
+            if (first.lines.xyz[c] < 0) return std::nullopt;
+        return TextDecoder{first.extension, std::move(first.lines), first.tail.size()};
+    }
+
+    // Keyframe `path` into positions (3 m), or false when its header or tail length is not
+    // pose 0's, or a line is not as the check took it (read_mesh then reads it and says why).
+    bool read(const std::string& path, float* positions) const {
+        if (lower_extension(path) != extension) return false;
+        Fd file(path);
+        struct stat st;
+        if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return false;
+        const uint64_t size = uint64_t(st.st_size);
+        const size_t last = size_t(std::max({lines.xyz[0], lines.xyz[1], lines.xyz[2]}));
+        float* to = positions;
+        UvText uv = UvText::ignore();
+        std::optional<uint64_t> tail = walk_vertex_lines(
+            file.fd, size, lines, uv, [&](const char* from, const char* end, uint64_t n) {
+                scan::Cursor c{from, end};
+                for (uint64_t v = 0; v < n; ++v) {
+                    for (size_t k = 0; k <= last; ++k) {
+                        c.skip_blanks();
+                        double value;
+                        if (!c.take_double(value)) return false;
+                        for (int axis = 0; axis < 3; ++axis)
+                            if (size_t(lines.xyz[axis]) == k) to[axis] = float(value);
+                    }
+                    to += 3;
+                    c.skip_line();
+                }
+                return true;
+            });
+        return tail && size - *tail == tail_size &&
+               size_t(to - positions) == 3 * lines.vertex_count;
+    }
+};
 
 // How to take positions (and colours) straight out of the vertex records of a binary PLY
 // laid out as pose 0 is, giving exactly what io/ply_reader.cpp gives: float x y z, colours
@@ -499,23 +559,25 @@ Mesh topology_of(const Mesh& mesh) {
 
 // Reads keyframe k from its file when the window asks, extended by the vertices
 // split_corner_uvs added. A binary PLY with pose 0's header and size (checked before the
-// first frame by its face and texture coordinate bytes) has only its vertex records read;
-// any other file is read whole and compared with pose 0 again: with pose 0's topology as
-// the load kept it when some keyframe is read that way from the start (no decoder, or a
-// pose whose bytes differ), else with pose 0's file read again the first time one is (a
-// keyframe file that changed since the load), so that a bake of binary PLY poses holds no
-// second copy of the faces.
+// first frame by its face and texture coordinate bytes) has only its vertex records read,
+// and a text pose with pose 0's header and tail length (checked by its text) only the x y z
+// of its vertex lines; any other file is read whole and compared with pose 0 again: with
+// pose 0's topology as the load kept it when some keyframe is read that way from the start
+// (no decoder, or a pose whose bytes differ), else with pose 0's file read again the first
+// time one is (a keyframe file that changed since the load), so that a bake of poses from
+// one exporter holds no second copy of the faces.
 class FileKeySource final : public KeySource {
 public:
     FileKeySource(std::vector<std::string> paths, std::optional<Mesh> first, size_t vertices,
                   std::vector<uint32_t> split_sources, bool blend_colors,
-                  std::optional<VertexDecoder> decoder)
+                  std::optional<VertexDecoder> decoder, std::optional<TextDecoder> text_decoder)
         : paths_(std::move(paths)),
           first_(std::move(first)),
           vertices_(vertices),
           split_sources_(std::move(split_sources)),
           blend_colors_(blend_colors),
-          decoder_(std::move(decoder)) {}
+          decoder_(std::move(decoder)),
+          text_decoder_(std::move(text_decoder)) {}
 
     void read(size_t k, std::span<float> positions, std::span<float> colors) const override {
         const size_t m = vertices_, added = split_sources_.size();
@@ -526,6 +588,10 @@ public:
                                        blend_colors_ ? colors.data() : nullptr)) {
             append_split(positions, 3, m);
             if (blend_colors_) append_split(colors, 4, m);
+            return;
+        }
+        if (text_decoder_ && text_decoder_->read(paths_.at(k), positions.data())) {
+            append_split(positions, 3, m);
             return;
         }
         Mesh mesh = read_mesh(paths_.at(k));
@@ -573,6 +639,7 @@ private:
     std::vector<uint32_t> split_sources_;
     bool blend_colors_;
     std::optional<VertexDecoder> decoder_;
+    std::optional<TextDecoder> text_decoder_;
 };
 
 }  // namespace
@@ -634,7 +701,6 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     std::optional<PlyLayout> first_layout;
     if (first_faces) first_layout = std::move(first_faces->layout);
     first_faces.reset();
-    first_ascii.reset();
 
     // Colours blend when every pose has them; the warnings load_poses gives otherwise.
     bool all_colors = first_colors;
@@ -651,8 +717,11 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     const bool colors_blend = all_colors && p > 1;
     std::optional<VertexDecoder> decoder;
     if (first_layout) decoder = VertexDecoder::make(*first_layout, colors_blend);
+    std::optional<TextDecoder> text_decoder;
+    if (first_ascii) text_decoder = TextDecoder::make(*first_ascii, colors_blend);
+    first_ascii.reset();
     std::optional<Mesh> first;  // kept when keyframes are read whole from the start
-    if (!decoder || !whole.empty()) first = topology_of(mesh);
+    if ((!decoder && !text_decoder) || !whole.empty()) first = topology_of(mesh);
 
     PoseSet set;
     add_pose(set, std::move(mesh), paths[0]);
@@ -662,7 +731,8 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     set.streamed_checked_whole = whole.size();
     set.streamed_colors_blend = colors_blend;
     set.source = std::make_shared<FileKeySource>(paths, std::move(first), m, set.split_sources,
-                                                 set.streamed_colors_blend, std::move(decoder));
+                                                 set.streamed_colors_blend, std::move(decoder),
+                                                 std::move(text_decoder));
     return set;
 }
 

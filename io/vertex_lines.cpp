@@ -2,6 +2,7 @@
 // (SSE2) 64 bytes at a time with the lines those blocks do not settle taken a token at a time.
 #include "io/vertex_lines.h"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <sstream>
@@ -62,6 +63,9 @@ std::optional<VertexLines> ascii_ply_layout(std::string_view file) {
         } else if (w == "property" && element == 1) {
             kb::ply::Type type;
             if (!kb::ply::parse_type(a, type)) return std::nullopt;  // a list, or no type
+            for (int k = 0; k < 3; ++k)
+                if (b == std::string(1, char('x' + k)) && ply.xyz[k] < 0)
+                    ply.xyz[k] = int(ply.props.size());
             ply.props.push_back({!kb::ply::is_integer(type), kb::ply::type_min(type),
                                  kb::ply::type_max(type), is_ply_uv_name(b)});
         }
@@ -112,6 +116,7 @@ std::optional<VertexLines> ascii_off_layout(std::string_view file) {
         return std::nullopt;
     VertexLines lines;
     lines.header.assign(file.substr(0, end + 1));
+    lines.xyz[0] = 0, lines.xyz[1] = 1, lines.xyz[2] = 2;
     lines.vertex_count = vertices;
     const size_t values = 3 + (normals ? 3 : 0) + (texcoords ? 2 : 0);
     for (size_t k = 0; k < values; ++k)
@@ -235,6 +240,20 @@ inline Classes classify_sse2(const char* q) {
     return c;
 }
 
+[[gnu::target("avx512bw")]] inline Classes classify_avx512(const char* q) {
+    const __m512i v = _mm512_loadu_si512(q);
+    const __m512i d = _mm512_sub_epi8(v, _mm512_set1_epi8('0'));
+    Classes c;
+    c.digit = _mm512_cmple_epu8_mask(d, _mm512_set1_epi8(9));
+    c.minus = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('-'));
+    c.dot = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('.'));
+    c.blank = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8(' ')) |
+              _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('\t'));
+    c.cr = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('\r'));
+    c.nl = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('\n'));
+    return c;
+}
+
 // Bits [from, to] of a 64-bit mask, 0 <= from <= to <= 63.
 inline uint64_t bit_range(unsigned from, unsigned to) {
     const uint64_t upto = to == 63 ? ~uint64_t(0) : (uint64_t(2) << to) - 1;
@@ -349,7 +368,14 @@ inline const char* blockwise(const char* p, const char* end, uint64_t want, cons
     return line;  // `end` reached
 }
 
-// The same walk with AVX2 and popcnt, on the machines that have them.
+// The same walk with AVX-512 (one register a block) or AVX2, and popcnt, on the machines
+// that have them.
+[[gnu::target("avx512bw,popcnt"), gnu::flatten]] const char* blockwise_avx512(
+    const char* p, const char* end, uint64_t want, const VertexLines& ply, UvText& uv,
+    uint64_t& taken) {
+    return blockwise<classify_avx512>(p, end, want, ply, uv, taken);
+}
+
 [[gnu::target("avx2,popcnt"), gnu::flatten]] const char* blockwise_avx2(
     const char* p, const char* end, uint64_t want, const VertexLines& ply, UvText& uv,
     uint64_t& taken) {
@@ -375,9 +401,16 @@ const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
     lines_by_token = 0;
 #if defined(__SSE2__)
     if (ply.blockwise) {
-        static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
-        return avx2 && blocks == Blocks::fastest ? blockwise_avx2(p, end, count, ply, uv, taken)
-                                                 : blockwise_sse2(p, end, count, ply, uv, taken);
+        static const int best = __builtin_cpu_supports("popcnt") == 0 ? 0
+                                : __builtin_cpu_supports("avx512bw")  ? 2
+                                : __builtin_cpu_supports("avx2")      ? 1
+                                                                      : 0;
+        const int use = blocks == Blocks::fastest ? best
+                        : blocks == Blocks::avx2  ? std::min(best, 1)
+                                                  : 0;
+        return use == 2   ? blockwise_avx512(p, end, count, ply, uv, taken)
+               : use == 1 ? blockwise_avx2(p, end, count, ply, uv, taken)
+                          : blockwise_sse2(p, end, count, ply, uv, taken);
     }
 #endif
     for (taken = 0; taken < count && p < end; ++taken) {

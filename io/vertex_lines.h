@@ -27,6 +27,7 @@ struct VertexLines {
     std::string header;  // through the newline after end_header, or after the OFF counts
     uint64_t vertex_count = 0;
     std::vector<Prop> props;
+    int xyz[3] = {-1, -1, -1};  // the properties the reader takes for x, y and z
     // Every property a float or double and the texture coordinates, if any, the last ones
     // on the line: its lines are classified 64 bytes at a time (take_vertex_lines).
     bool blockwise = false;
@@ -39,20 +40,22 @@ bool is_ply_uv_name(const std::string& name);
 std::optional<VertexLines> ascii_ply_layout(std::string_view file);
 std::optional<VertexLines> ascii_off_layout(std::string_view file);
 
-// The texture coordinate text of the vertex lines, collected (pose 0's) or compared with
-// pose 0's as it comes. Which text depends on the layout: with `blockwise`, each line from
-// its first texture coordinate through its '\n'; else each texture coordinate token and a
+// The texture coordinate text of the vertex lines, collected (pose 0's), compared with
+// pose 0's as it comes, or ignored. Which text depends on the layout: with `blockwise`, each line
+// from its first texture coordinate through its '\n'; else each texture coordinate token and a
 // blank. The poses compared have pose 0's header, so the same layout.
 class UvText {
 public:
     static UvText collect(std::string& into) { return UvText(&into, nullptr); }
     static UvText compare(const std::string& with) { return UvText(nullptr, &with); }
+    static UvText ignore() { return UvText(nullptr, nullptr); }
     // Takes the bytes [from, from + n); false when they are not the reference's next ones.
     bool take(const char* from, size_t n) {
         if (out_) {
             out_->append(from, n);
             return true;
         }
+        if (!ref_) return true;
         if (n > ref_->size() - at_) return false;
         // A line's few bytes, compared 8 at a time inline (a call to memcmp costs more).
         const char* r = ref_->data() + at_;
@@ -80,6 +83,7 @@ public:
             *out_ += ' ';
             return true;
         }
+        if (!ref_) return true;
         if (!take(from, n) || at_ == ref_->size() || (*ref_)[at_] != ' ') return false;
         ++at_;
         return true;
@@ -98,9 +102,9 @@ private:
 // (blanks between, a '\r' before the '\n' allowed), the texture coordinates handed to `uv`.
 // Returns where the tail starts, or null when a line is not so, `uv` says no or the text
 // ends first. The text must be readable for 64 bytes past `end`, and hold a '\0' at `end`.
-// `blocks`: the classifier for a blockwise layout, the fastest this CPU has (AVX2) unless
-// the tests ask for the baseline one (SSE2).
-enum class Blocks { fastest, sse2 };
+// `blocks`: the classifier for a blockwise layout, the fastest this CPU has (AVX-512, AVX2)
+// unless the tests ask for another one (AVX2 at most, or the baseline SSE2).
+enum class Blocks { fastest, avx2, sse2 };
 const char* take_vertex_lines(const char* p, const char* end, const VertexLines& ply, UvText& uv,
                               Blocks blocks = Blocks::fastest);
 

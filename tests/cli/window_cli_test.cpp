@@ -193,6 +193,84 @@ TEST(KeyframeWindow, APoseInAnotherLayoutIsComparedByValue) {
     }
 }
 
+// The same poses as binary PLY, ASCII PLY ("%.9g": every float exactly) and STOFF bake the
+// same frames, byte for byte, a slice and a whole run alike: a text keyframe entering the
+// window has its x y z read from its lines by the readers' own number parser.
+TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
+    FigureOptions o;
+    o.keyframes = 12;
+    o.target_vertices = 1500;
+    o.motion = FigureOptions::Motion::walk;
+    std::vector<Mesh> poses = make_figure_poses(o);
+    const std::string binary = scratch_dir("window_text_bin"), ply = scratch_dir("window_text_ply"),
+                      off = scratch_dir("window_text_off");
+    char name[32];
+    for (size_t k = 0; k < poses.size(); ++k) {
+        Mesh& m = poses[k];
+        m.colors.clear();
+        const size_t n = m.vertex_count();
+        m.uvs.resize(2 * n);
+        for (size_t i = 0; i < n; ++i)  // static texture coordinates
+            m.uvs[2 * i] = float(i % 37) / 37.0f, m.uvs[2 * i + 1] = float(i % 91) / 91.0f;
+        std::snprintf(name, sizeof name, "/p_%03zu.ply", k);
+        const std::string props = "element vertex " + std::to_string(n) +
+                                  "\nproperty float x\nproperty float y\nproperty float z\n"
+                                  "property float s\nproperty float t\nelement face " +
+                                  std::to_string(m.face_count()) +
+                                  "\nproperty list uchar uint vertex_indices\nend_header\n";
+        std::string bin = "ply\nformat binary_little_endian 1.0\n" + props;
+        for (size_t i = 0; i < n; ++i) {
+            const float v[5] = {m.positions[3 * i], m.positions[3 * i + 1],
+                                m.positions[3 * i + 2], m.uvs[2 * i], m.uvs[2 * i + 1]};
+            bin.append(reinterpret_cast<const char*>(v), sizeof v);
+        }
+        for (size_t f = 0; f < m.face_count(); ++f) {
+            bin += char(m.face_offsets[f + 1] - m.face_offsets[f]);
+            bin.append(reinterpret_cast<const char*>(&m.face_indices[m.face_offsets[f]]),
+                       4 * (m.face_offsets[f + 1] - m.face_offsets[f]));
+        }
+        write_file(binary + name, bin);
+        std::string a = "ply\nformat ascii 1.0\n" + props;
+        std::string b = "STOFF\n" + std::to_string(n) + " " + std::to_string(m.face_count()) +
+                        " 0\n";
+        char line[160];
+        for (size_t i = 0; i < n; ++i) {
+            const float* q = &m.positions[3 * i];
+            std::snprintf(line, sizeof line, "%.9g %.9g %.9g %.9g %.9g\n", double(q[0]),
+                          double(q[1]), double(q[2]), double(m.uvs[2 * i]),
+                          double(m.uvs[2 * i + 1]));
+            a += line, b += line;
+        }
+        for (size_t f = 0; f < m.face_count(); ++f) {
+            std::string face = std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
+            for (uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c)
+                face += " " + std::to_string(m.face_indices[c]);
+            a += face + "\n", b += face + "\n";
+        }
+        write_file(ply + name, a);
+        std::snprintf(name, sizeof name, "/p_%03zu.off", k);
+        write_file(off + name, b);
+    }
+    const std::string out = scratch_dir("window_text_out");
+    for (const char* frames : {"0:400", "30:40"}) {
+        std::vector<std::string> dirs;
+        for (const std::string& in : {binary, ply, off}) {
+            const std::string to = out + "/" + fs::path(in).filename().string() + frames;
+            nlohmann::json j =
+                run_json({"bake", in, "-o", to + "/f_%04d.ply", "--frames", frames, "--json"});
+            EXPECT_EQ(j["keyframe_window"]["checked_whole"], 0) << in;
+            dirs.push_back(to);
+        }
+        ASSERT_GE(file_count(dirs[0]), 10u);
+        for (const auto& entry : fs::directory_iterator(dirs[0])) {
+            const std::string f = entry.path().filename().string();
+            const std::string want = read_file(entry.path().string());
+            EXPECT_TRUE(read_file(dirs[1] + "/" + f) == want) << "ASCII PLY " << frames << " " << f;
+            EXPECT_TRUE(read_file(dirs[2] + "/" + f) == want) << "STOFF " << frames << " " << f;
+        }
+    }
+}
+
 // Texture coordinates are static like the faces: a late pose whose UVs differ (binary PLY,
 // same header and faces as pose 0) is exit 2 naming it, with nothing written.
 TEST(KeyframeWindow, ALatePoseWithOtherTextureCoordinatesIsExitTwo) {

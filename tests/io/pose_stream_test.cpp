@@ -356,9 +356,9 @@ void expect_edits_give_load_poses_verdict(const std::string& name, const std::st
     EXPECT_LT(errors, 390) << name;
 }
 
-// A text pose is read a 1 MiB chunk at a time: edits around the chunk boundaries, late
+// A text pose is read a 256 KiB chunk at a time: edits around the chunk boundaries, late
 // texture coordinates and late faces get load_poses' verdict, and the unedited poses are
-// compared, not parsed.
+// compared, not parsed, and decoded to load_poses' keyframes.
 TEST(PoseStream, AsciiPosesAreCheckedAcrossChunks) {
     const std::string dir = scratch_dir("stream_ascii_chunks");
     const int n = 60000;  // 3.6 MB in all
@@ -385,6 +385,7 @@ TEST(PoseStream, AsciiPosesAreCheckedAcrossChunks) {
     {
         std::vector<std::string> warnings;
         EXPECT_EQ(load_poses_streamed(paths, pool, warnings).streamed_checked_whole, 0u);
+        expect_same_keyframes(paths);  // the text decoder's keyframes, chunk after chunk
     }
     auto verdicts = [&](const std::string& edited, const char* what) {
         write_file(paths[1], edited);
@@ -392,11 +393,11 @@ TEST(PoseStream, AsciiPosesAreCheckedAcrossChunks) {
         EXPECT_EQ(held, load_error(load_poses_streamed, paths, pool)) << what;
         return held;
     };
-    // A byte changed on each side of the ends of the check's first three reads (each 1 MiB
+    // A byte changed on each side of the ends of the check's first three reads (each 256 KiB
     // from the start of the line the previous one cut), to another digit, a letter and a blank.
     size_t read_from = 0;
     for (int boundary = 0; boundary < 3; ++boundary) {
-        const size_t read_end = read_from + (size_t(1) << 20);
+        const size_t read_end = read_from + (size_t(1) << 18);
         for (long delta = -3; delta <= 3; ++delta) {
             const size_t at = read_end + size_t(delta);
             for (char c : {'7', 'x', ' '}) {

@@ -83,7 +83,8 @@ std::string vertex_lines(size_t m, size_t cols, Style style, std::mt19937& rng) 
 }
 
 struct Walks {
-    const char* blocks;  // take_vertex_lines with the fastest classifier
+    const char* blocks;  // take_vertex_lines with the fastest classifier (AVX-512 here)
+    const char* avx2;    // with AVX2 at most
     const char* sse2;    // with the SSE2 one
     const char* by_token;
     uint64_t lines_by_token;  // of the fastest walk
@@ -94,17 +95,20 @@ struct Walks {
 Walks walk(const Text& text, const VertexLines& ply, const std::string* uvs_blocks = nullptr,
            const std::string* uvs_tokens = nullptr) {
     const char* body = text.begin() + ply.header.size();
-    std::string sink1, sink2, sink3;
+    std::string sink1, sink2, sink3, sink4;
     UvText a = uvs_blocks ? UvText::compare(*uvs_blocks) : UvText::collect(sink1);
+    UvText d = uvs_blocks ? UvText::compare(*uvs_blocks) : UvText::collect(sink4);
     UvText b = uvs_blocks ? UvText::compare(*uvs_blocks) : UvText::collect(sink2);
     UvText c = uvs_tokens ? UvText::compare(*uvs_tokens) : UvText::collect(sink3);
     Walks w;
     w.blocks = take_vertex_lines(body, text.end(), ply, a);
     w.lines_by_token = vertex_lines_by_token();
+    w.avx2 = take_vertex_lines(body, text.end(), ply, d, Blocks::avx2);
     w.sse2 = take_vertex_lines(body, text.end(), ply, b, Blocks::sse2);
     w.by_token = take_vertex_lines_by_token(body, ply, c);
     if (w.blocks && !a.complete()) w.blocks = nullptr;
     if (w.sse2 && !b.complete()) w.sse2 = nullptr;
+    if (w.avx2 && !d.complete()) w.avx2 = nullptr;
     if (w.by_token && !c.complete()) w.by_token = nullptr;
     return w;
 }
@@ -124,6 +128,7 @@ TEST(VertexLines, ExporterLinesAreTakenByTheBlocks) {
         EXPECT_EQ(w.by_token, tail) << int(style);
         EXPECT_EQ(w.blocks, tail) << int(style);
         EXPECT_EQ(w.sse2, tail) << int(style);
+        EXPECT_EQ(w.avx2, tail) << int(style);
         // Blender's lines never need a token at a time; shortest ones only with exponents.
         if (style == Style::blender) {
             EXPECT_EQ(w.lines_by_token, 0u);
@@ -179,6 +184,7 @@ TEST(VertexLines, EachRuleOfTheBlocksGivesTheReadersVerdict) {
             EXPECT_EQ(w.by_token, want) << quoted(c.line) << " shifted " << shift;
             EXPECT_EQ(w.blocks, want) << quoted(c.line) << " shifted " << shift;
             EXPECT_EQ(w.sse2, want) << quoted(c.line) << " shifted " << shift;
+            EXPECT_EQ(w.avx2, want) << quoted(c.line) << " shifted " << shift;
             if (c.ok) {
                 EXPECT_NO_THROW(parse_ply(text.begin(), text.size, "t.ply")) << c.line;
             }
@@ -225,6 +231,7 @@ TEST(VertexLines, EditsGetTheTokenWalksVerdict) {
         const Walks w = walk(text, *ply);
         ASSERT_EQ(w.blocks, w.by_token) << "edit " << i << ":\n" << s.substr(0, body + 40);
         ASSERT_EQ(w.sse2, w.by_token) << "edit " << i;
+        ASSERT_EQ(w.avx2, w.by_token) << "edit " << i;
         accepted += w.by_token != nullptr;
     }
     // Both kinds of verdict were seen.
@@ -262,6 +269,7 @@ TEST(VertexLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
             ASSERT_EQ(w.blocks, w.by_token) << "edit " << i;
         }
         ASSERT_EQ(w.blocks, w.sse2) << "edit " << i;
+        ASSERT_EQ(w.blocks, w.avx2) << "edit " << i;
         if (i % 4 == 0) {  // unedited
             EXPECT_NE(w.blocks, nullptr);
             EXPECT_NE(w.by_token, nullptr);
