@@ -1,5 +1,6 @@
-// The vertex lines of an ASCII PLY or OFF checked without building a mesh: a token at a time, or
-// (SSE2) 64 bytes at a time with the lines those blocks do not settle taken a token at a time.
+// The vertex lines of an ASCII PLY or OFF checked without building a mesh: a token at a time,
+// or 64 bytes at a time (SSE2, AVX2, AVX-512) with the lines those blocks do not settle taken
+// a token at a time.
 #include "io/vertex_lines.h"
 
 #include <algorithm>
@@ -20,6 +21,8 @@ bool is_ply_uv_name(const std::string& n) {
            n == "texture_v" || n == "texture_t";
 }
 
+namespace {
+
 // Marks the properties blockwise when every one is real and the texture coordinates, if
 // any, come last.
 void set_blockwise(VertexLines& lines) {
@@ -33,6 +36,8 @@ void set_blockwise(VertexLines& lines) {
     }
     lines.blockwise = trailing;
 }
+
+}  // namespace
 
 std::optional<VertexLines> ascii_ply_layout(std::string_view file) {
     size_t end = file.find("\nend_header");
