@@ -62,7 +62,7 @@ run_fuzz() {
   rm -rf "$out/findings" "$out/logs"  # this run's findings only
   mkdir -p "$out/findings" "$out/logs"
   stamp "fuzz: $fuzz_seconds s per target, $jobs at a time"
-  local targets=(ply off times frames names) pids=() names=() failed=0
+  local targets=(ply off times frames names lines) pids=() names=() failed=0
   for t in "${targets[@]}"; do
     # The working corpus (first directory) grows and is kept between runs; the seeds and
     # the saved findings are read-only inputs.

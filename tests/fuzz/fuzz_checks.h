@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "core/error.h"
@@ -18,6 +20,7 @@
 #include "io/frame_pattern.h"
 #include "io/inputs.h"
 #include "io/mesh_reader.h"
+#include "io/vertex_lines.h"
 
 namespace kb::fuzz {
 
@@ -93,6 +96,88 @@ inline std::string check_off(const char* data, size_t size) {
     } catch (const InputError& e) {
         return check_error(e, name);
     }
+}
+
+// The vertex-line walks of the topology check (io/vertex_lines.h), on hostile text. Byte 0
+// picks one of five headers (ASCII PLY of floats, with normals and texture coordinates, with
+// uchar colours; STOFF; NOFF), byte 1 the vertex count (1 to 16), the rest is the body. Every
+// blockwise walk (AVX-512, AVX2, SSE2 as the CPU has them) must give the token walk's
+// verdict and tail, texture coordinates collected; compared with what it collected, a walk
+// must accept its own text again. The layouts of the raw input, as a whole file, are taken
+// the same way when it has one.
+inline std::string check_walks(const std::string& text, size_t size, bool off) {
+    std::optional<VertexLines> lines = off ? ascii_off_layout(std::string_view(text.data(), size))
+                                           : ascii_ply_layout(std::string_view(text.data(), size));
+    if (!lines) return "";
+    if (lines->header.size() > size || text.compare(0, lines->header.size(), lines->header) != 0)
+        return "the layout's header is not the text's start";
+    const char* body = text.data() + lines->header.size();
+    const char* end = text.data() + size;
+    std::string uv_tokens, uv_blocks, uv_avx2, uv_sse2;
+    UvText t = UvText::collect(uv_tokens), b = UvText::collect(uv_blocks),
+           a = UvText::collect(uv_avx2), s = UvText::collect(uv_sse2);
+    const char* by_token = take_vertex_lines_by_token(body, *lines, t);
+    if (by_token && by_token > end) return "the token walk went past the text";
+    for (auto [blocks, uv, what] :
+         {std::tuple{Blocks::fastest, &b, "fastest"}, std::tuple{Blocks::avx2, &a, "avx2"},
+          std::tuple{Blocks::sse2, &s, "sse2"}}) {
+        const char* got = take_vertex_lines(body, end, *lines, *uv, blocks);
+        if (got != by_token)
+            return std::string("the ") + what + " walk's verdict differs from the token walk's";
+    }
+    if (!by_token) return "";
+    if (uv_blocks != uv_avx2 || uv_blocks != uv_sse2) return "the classifiers collect other text";
+    UvText again = UvText::compare(uv_blocks);
+    if (take_vertex_lines(body, end, *lines, again) != by_token || !again.complete())
+        return "the blocks do not accept their own text again";
+    UvText again_tokens = UvText::compare(uv_tokens);
+    if (take_vertex_lines_by_token(body, *lines, again_tokens) != by_token ||
+        !again_tokens.complete())
+        return "the token walk does not accept its own text again";
+    return "";
+}
+
+// check_lines' text for an input of 2 bytes or more: the header its byte 0 picks (`off`:
+// an OFF one), then its body; 64 zero bytes follow the returned size.
+inline std::string lines_text(const char* data, size_t size, bool& off, size_t& n) {
+    static const char* const kProps[] = {
+        "property float x\nproperty float y\nproperty float z\n",
+        "property float x\nproperty float y\nproperty float z\nproperty float nx\n"
+        "property float ny\nproperty float nz\nproperty float s\nproperty float t\n",
+        "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+        "property uchar green\nproperty uchar blue\n"};
+    const unsigned layout = uint8_t(data[0]) % 5, count = 1 + uint8_t(data[1]) % 16;
+    std::string text;
+    if (layout < 3)
+        text = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(count) + "\n" +
+               kProps[layout] +
+               "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    else
+        text =
+            std::string(layout == 3 ? "STOFF" : "NOFF") + "\n" + std::to_string(count) + " 1 0\n";
+    text.append(data + 2, size - 2);
+    n = text.size();
+    text.append(64, '\0');
+    off = layout >= 3;
+    return text;
+}
+
+inline std::string check_lines(const char* data, size_t size) {
+    // The raw input as a whole file (a '\0' and 64 bytes of padding after it).
+    std::string raw(data, size);
+    raw.append(64, '\0');
+    for (bool off : {false, true}) {
+        std::string problem = check_walks(raw, size, off);
+        if (!problem.empty()) return "raw input: " + problem;
+    }
+    if (size < 2) return "";
+    bool off = false;
+    size_t n = 0;
+    const std::string text = lines_text(data, size, off, n);
+    if (!(off ? ascii_off_layout(std::string_view(text.data(), n))
+              : ascii_ply_layout(std::string_view(text.data(), n))))
+        return "its header is not taken";
+    return check_walks(text, n, off);
 }
 
 // --times-file contents: parse_times, then a timeline from them (2 or more values).

@@ -1,5 +1,5 @@
 // Writes the fuzzers' seed corpus (tests/fuzz/seed_corpus.h) under OUTDIR:
-// OUTDIR/ply, OUTDIR/off, OUTDIR/times, OUTDIR/frames, OUTDIR/names.
+// OUTDIR/ply, OUTDIR/off, OUTDIR/times, OUTDIR/frames, OUTDIR/names, OUTDIR/lines.
 //   keybake-make-seeds OUTDIR
 #include <cstdio>
 #include <filesystem>
@@ -46,6 +46,6 @@ int main(int argc, char** argv) {
               write_all(out / "off", kb::fuzz::off_seeds()) &&
               write_all(out / "times", kb::fuzz::times_seeds()) &&
               write_all(out / "frames", kb::fuzz::frames_seeds()) &&
-              write_all(out / "names", names);
+              write_all(out / "names", names) && write_all(out / "lines", kb::fuzz::lines_seeds());
     return ok ? 0 : 1;
 }

@@ -551,4 +551,24 @@ inline std::vector<Seed> frames_seeds() {
     };
 }
 
+// check_lines inputs: byte 0 the header (0-2 PLY, 3 STOFF, 4 NOFF), byte 1 the vertex count
+// less one, then vertex lines (Blender's "%.6f", shortest floats with exponents, odd blanks)
+// and a face.
+inline std::vector<Seed> lines_seeds() {
+    auto seed = [](const char* name, int layout, int count, const std::string& body) {
+        return Seed{name, std::string(1, char(layout)) + char(count - 1) + body, true};
+    };
+    return {
+        seed("ply_xyz", 0, 3, "0.475912 -0.740375 0.268134\n1 2 3\n-0.5 .5 5.\n3 0 1 2\n"),
+        seed("ply_blender", 1, 2,
+             "0.475912 -0.740375 0.268134 0.778567 -0.627562 -0.000740 0.890958 0.586997\n"
+             "0.476658 -0.726928 0.200352 0.690821 -0.684079 -0.234097 0.877903 0.578525\n"
+             "3 0 1 1\n"),
+        seed("ply_colors", 2, 2, "1 2 3 255 0 7\n4 5 6 1 2 3\n3 0 1 1\n"),
+        seed("stoff", 3, 3,
+             "0.1 -2.5e-06 3 0.25 0.75\r\n1e5 2E-3 +3 0 1\r\n\t7  8\t9 0.5 0.5 \n3 0 1 2\n"),
+        seed("noff", 4, 2, "1 2 3 0 0 1\n4 5 6 0 1 0\n3 0 1 1\n"),
+    };
+}
+
 }  // namespace kb::fuzz

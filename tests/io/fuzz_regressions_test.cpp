@@ -25,11 +25,9 @@ struct Target {
     const char* name;
     Check check;
 };
-const Target kTargets[] = {{"ply", fuzz::check_ply},
-                           {"off", fuzz::check_off},
-                           {"times", fuzz::check_times},
-                           {"frames", fuzz::check_frames},
-                           {"names", fuzz::check_names}};
+const Target kTargets[] = {{"ply", fuzz::check_ply},     {"off", fuzz::check_off},
+                           {"times", fuzz::check_times}, {"frames", fuzz::check_frames},
+                           {"names", fuzz::check_names}, {"lines", fuzz::check_lines}};
 
 TEST(FuzzRegressions, EverySavedFindingIsHandled) {
     size_t replayed = 0;
@@ -111,6 +109,24 @@ TEST(FuzzSeeds, EveryPlyHeaderFormLoadsAndEveryBadOneIsRefused) {
 
 TEST(FuzzSeeds, EveryOffFormLoadsAndEveryBadOneIsRefused) {
     expect_seeds(fuzz::off_seeds(), fuzz::check_off, parse_off);
+}
+
+// The vertex-line seeds pass check_lines and are vertex lines the token walk takes.
+TEST(FuzzSeeds, LinesSeedsAreTakenLines) {
+    expect_seeds(fuzz::lines_seeds(), fuzz::check_lines, nullptr);
+    for (const fuzz::Seed& s : fuzz::lines_seeds()) {
+        bool off = false;
+        size_t n = 0;
+        const std::string text = fuzz::lines_text(s.bytes.data(), s.bytes.size(), off, n);
+        std::optional<VertexLines> lines = off ? ascii_off_layout(std::string_view(text.data(), n))
+                                               : ascii_ply_layout(std::string_view(text.data(), n));
+        ASSERT_TRUE(lines) << s.name;
+        std::string uvs;
+        UvText uv = UvText::collect(uvs);
+        EXPECT_NE(take_vertex_lines_by_token(text.data() + lines->header.size(), *lines, uv),
+                  nullptr)
+            << s.name;
+    }
 }
 
 TEST(FuzzSeeds, TimesAndFramesSeedsAreHandled) {
