@@ -220,8 +220,8 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
                                   "\nproperty list uchar uint vertex_indices\nend_header\n";
         std::string bin = "ply\nformat binary_little_endian 1.0\n" + props;
         for (size_t i = 0; i < n; ++i) {
-            const float v[5] = {m.positions[3 * i], m.positions[3 * i + 1],
-                                m.positions[3 * i + 2], m.uvs[2 * i], m.uvs[2 * i + 1]};
+            const float v[5] = {m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2],
+                                m.uvs[2 * i], m.uvs[2 * i + 1]};
             bin.append(reinterpret_cast<const char*>(v), sizeof v);
         }
         for (size_t f = 0; f < m.face_count(); ++f) {
@@ -231,8 +231,8 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
         }
         write_file(binary + name, bin);
         std::string a = "ply\nformat ascii 1.0\n" + props;
-        std::string b = "STOFF\n" + std::to_string(n) + " " + std::to_string(m.face_count()) +
-                        " 0\n";
+        std::string b =
+            "STOFF\n" + std::to_string(n) + " " + std::to_string(m.face_count()) + " 0\n";
         char line[160];
         for (size_t i = 0; i < n; ++i) {
             const float* q = &m.positions[3 * i];
