@@ -44,8 +44,8 @@ namespace {
 class FileBytes {
 public:
     explicit FileBytes(size_t capacity) : capacity_(capacity) {
-        constexpr size_t kHuge = size_t(2) << 20;
 #ifndef KB_ASAN
+        constexpr size_t kHuge = size_t(2) << 20;
         if (capacity >= kHuge) {
             map_bytes_ = (capacity + 2 * kHuge - 1) / kHuge * kHuge;  // room to align
             map_ = mmap(nullptr, map_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
@@ -273,7 +273,7 @@ void read_obj_appearance(const FileBytes& b, const std::string& path, Mesh& m) {
             throw InputError(path + ": line " + std::to_string(lines.number) + ": " + what);
         };
         if (w[0] == "vt") {
-            double u, v = 0;
+            double u = 0, v = 0;
             if (w.size() < 2 || !number_of(w[1], u) || (w.size() > 2 && !number_of(w[2], v)))
                 fail("vt needs finite numbers u [v [w]]");
             vt.insert(vt.end(), {float(u), float(v)});

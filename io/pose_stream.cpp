@@ -30,10 +30,15 @@ namespace kb {
 
 namespace {
 
-// An open file, closed on scope exit.
+// A file open for reading, closed on scope exit, with its size when it is a regular file
+// (unset when it could not be opened or is not one: a pipe or a device is read whole).
 struct Fd {
     int fd = -1;
-    explicit Fd(const std::string& path) : fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {}
+    std::optional<uint64_t> size;
+    explicit Fd(const std::string& path) : fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+        struct stat st;
+        if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) size = uint64_t(st.st_size);
+    }
     ~Fd() {
         if (fd >= 0) ::close(fd);
     }
@@ -88,11 +93,11 @@ struct PlyLayout {
 
 // Nothing for a file that is not such a PLY (ASCII, a list before the faces, no face
 // element, no end_header in the first MiB): it is then read whole.
-std::optional<PlyLayout> binary_ply_layout(int fd) {
-    struct stat st;
-    if (fd < 0 || ::fstat(fd, &st) != 0) return std::nullopt;
+std::optional<PlyLayout> binary_ply_layout(const Fd& file) {
+    if (!file.size) return std::nullopt;
+    const int fd = file.fd;
     PlyLayout layout;
-    layout.size = uint64_t(st.st_size);
+    layout.size = *file.size;
     constexpr size_t kMaxHeader = size_t(1) << 20;
     std::string& h = layout.header;
     size_t end = std::string::npos;
@@ -239,7 +244,7 @@ bool uv_chunks(int fd, const PlyLayout& layout, Take&& take) {
 
 std::optional<FaceBytes> face_bytes(const std::string& path) {
     Fd file(path);
-    std::optional<PlyLayout> layout = binary_ply_layout(file.fd);
+    std::optional<PlyLayout> layout = binary_ply_layout(file);
     if (!layout) return std::nullopt;
     const size_t size = size_t(layout->size - layout->faces_at);
     FaceBytes f{*layout, std::unique_ptr<char[]>(new char[size]), size, {}};
@@ -257,7 +262,7 @@ std::optional<FaceBytes> face_bytes(const std::string& path) {
 // are pose 0's.
 bool same_face_bytes(const std::string& path, const FaceBytes& first) {
     Fd file(path);
-    std::optional<PlyLayout> layout = binary_ply_layout(file.fd);
+    std::optional<PlyLayout> layout = binary_ply_layout(file);
     if (!layout || layout->header != first.layout.header || layout->size != first.layout.size ||
         layout->faces_at != first.layout.faces_at)
         return false;
@@ -279,14 +284,6 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
            at == first.uvs.size();
 }
 
-// Pose 0 as an ASCII PLY or OFF taken line by line: its layout, its texture coordinate text
-// and its tail, what the other poses' are compared with.
-struct AsciiFirst {
-    std::string extension;  // ".ply" or ".off": the reader the others must go to
-    VertexLines lines;
-    std::string uvs, tail;
-};
-
 // The layout of the text pose `file` read from `path`, by the reader its extension picks.
 std::optional<VertexLines> text_layout(const std::string& extension, std::string_view file) {
     if (extension == ".ply") return ascii_ply_layout(file);
@@ -303,15 +300,34 @@ struct WholeFile {
 };
 std::optional<WholeFile> read_whole(const std::string& path) {
     Fd file(path);
-    struct stat st;
-    if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
-    const size_t size = size_t(st.st_size);
+    if (!file.size) return std::nullopt;
+    const size_t size = size_t(*file.size);
     WholeFile whole{std::unique_ptr<char[]>(new char[size + WholeFile::kPadding]), {}};
     if (!read_at(file.fd, whole.bytes.get(), size, 0)) return std::nullopt;
     std::memset(whole.bytes.get() + size, 0, WholeFile::kPadding);
     whole.text = std::string_view(whole.bytes.get(), size);
     return whole;
 }
+
+// Pose 0 as an ASCII PLY or OFF taken line by line: its layout, its texture coordinate text
+// and its tail, what the other poses' are compared with, and its file, parsed from there.
+struct AsciiFirst {
+    std::string path;
+    std::string extension;  // ".ply" or ".off": the reader the others must go to
+    VertexLines lines;
+    std::string uvs, tail;
+    std::optional<WholeFile> file;
+
+    // Pose 0 parsed from the bytes read for its check (as read_mesh would parse them),
+    // which are then let go.
+    Mesh parse() {
+        const std::string_view text = file->text;
+        Mesh mesh = extension == ".ply" ? parse_ply(text.data(), text.size(), path)
+                                        : parse_off(text.data(), text.size(), path);
+        file.reset();
+        return mesh;
+    }
+};
 
 std::optional<AsciiFirst> ascii_first(const std::string& path) {
     const std::string extension = lower_extension(path);
@@ -321,24 +337,30 @@ std::optional<AsciiFirst> ascii_first(const std::string& path) {
     const std::string_view file = whole->text;
     std::optional<VertexLines> lines = text_layout(extension, file);
     if (!lines) return std::nullopt;
-    AsciiFirst first{extension, std::move(*lines), {}, {}};
+    AsciiFirst first{path, extension, std::move(*lines), {}, {}, {}};
     const char* end = file.data() + file.size();
     UvText uv = UvText::collect(first.uvs);
     const char* tail =
         take_vertex_lines(file.data() + first.lines.header.size(), end, first.lines, uv);
     if (!tail) return std::nullopt;
     first.tail.assign(tail, end);
+    first.file = std::move(whole);
     return first;
 }
 
 // Walks the vertex lines of the text pose open at `fd` (`size` bytes, laid out as `lines`,
 // whose header it must begin with) a 256 KiB chunk at a time in the thread's buffer, which
 // stays in cache, handing each run of n lines it took to `take(from, to, n)`. Returns the
-// offset of the tail, or nothing when the header differs, a line is not so, `uv` or `take`
-// says no, or the file ends first.
+// offset of the tail and its first bytes, already read (in that buffer, until the thread's
+// next walk or scratch(...)), or nothing when the header differs, a line is not so, `uv` or
+// `take` says no, or the file ends first.
+struct Walked {
+    uint64_t tail = 0;
+    std::string_view read;
+};
 template <class Take>
-std::optional<uint64_t> walk_vertex_lines(int fd, uint64_t size, const VertexLines& lines,
-                                          UvText& uv, Take&& take) {
+std::optional<Walked> walk_vertex_lines(int fd, uint64_t size, const VertexLines& lines, UvText& uv,
+                                        Take&& take) {
     constexpr size_t kChunk = size_t(1) << 18, kPadding = 64;
     // A '\n' before the buffer: the walk looks back from a line's start.
     char* buffer = scratch(1 + kChunk + kPadding) + 1;
@@ -374,7 +396,7 @@ std::optional<uint64_t> walk_vertex_lines(int fd, uint64_t size, const VertexLin
         }
         if (!refill()) return std::nullopt;  // the file ends, or a line longer than a chunk
     }
-    return at + pos;
+    return Walked{at + pos, std::string_view(buffer + pos, have - pos)};
 }
 
 // True when the pose at `path` is an ASCII PLY or OFF (as pose 0) with pose 0's header,
@@ -385,18 +407,21 @@ std::optional<uint64_t> walk_vertex_lines(int fd, uint64_t size, const VertexLin
 bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
     if (lower_extension(path) != first.extension) return false;
     Fd file(path);
-    struct stat st;
-    if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return false;
-    const uint64_t size = uint64_t(st.st_size);
+    if (!file.size) return false;
+    const uint64_t size = *file.size;
     UvText uv = UvText::compare(first.uvs);
-    std::optional<uint64_t> tail = walk_vertex_lines(
+    std::optional<Walked> walked = walk_vertex_lines(
         file.fd, size, first.lines, uv, [](const char*, const char*, uint64_t) { return true; });
-    if (!tail || !uv.complete() || size - *tail != first.tail.size()) return false;
+    if (!walked || !uv.complete() || size - walked->tail != first.tail.size()) return false;
+    // The tail's start the walk read already, then the rest a chunk at a time.
+    const std::string_view& read = walked->read;
+    const size_t have = std::min(read.size(), first.tail.size());
+    if (std::memcmp(read.data(), first.tail.data(), have) != 0) return false;
     constexpr size_t kChunk = size_t(1) << 18;
     char* chunk = scratch(kChunk);
-    for (size_t done = 0; done < first.tail.size(); done += kChunk) {
+    for (size_t done = have; done < first.tail.size(); done += kChunk) {
         const size_t n = std::min(kChunk, first.tail.size() - done);
-        if (!read_at(file.fd, chunk, n, *tail + done) ||
+        if (!read_at(file.fd, chunk, n, walked->tail + done) ||
             std::memcmp(chunk, first.tail.data() + done, n) != 0)
             return false;
     }
@@ -425,13 +450,12 @@ struct TextDecoder {
     bool read(const std::string& path, float* positions) const {
         if (lower_extension(path) != extension) return false;
         Fd file(path);
-        struct stat st;
-        if (file.fd < 0 || ::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) return false;
-        const uint64_t size = uint64_t(st.st_size);
+        if (!file.size) return false;
+        const uint64_t size = *file.size;
         const size_t last = size_t(std::max({lines.xyz[0], lines.xyz[1], lines.xyz[2]}));
         float* to = positions;
         UvText uv = UvText::ignore();
-        std::optional<uint64_t> tail = walk_vertex_lines(
+        std::optional<Walked> walked = walk_vertex_lines(
             file.fd, size, lines, uv, [&](const char* from, const char* end, uint64_t n) {
                 scan::Cursor c{from, end};
                 for (uint64_t v = 0; v < n; ++v) {
@@ -447,7 +471,7 @@ struct TextDecoder {
                 }
                 return true;
             });
-        return tail && size - *tail == tail_size &&
+        return walked && size - walked->tail == tail_size &&
                size_t(to - positions) == 3 * lines.vertex_count;
     }
 };
@@ -508,7 +532,7 @@ struct VertexDecoder {
     // and says why).
     bool read(const std::string& path, float* positions, float* colors) const {
         Fd file(path);
-        std::optional<PlyLayout> l = binary_ply_layout(file.fd);
+        std::optional<PlyLayout> l = binary_ply_layout(file);
         if (!l || l->header != layout.header || l->size != layout.size) return false;
         const size_t stride = size_t(layout.vertex_stride);
         const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
@@ -659,7 +683,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     pool.run(p, [&](size_t k) {
         try {
             if (k == 0)
-                mesh = read_mesh(paths[0]);
+                mesh = first_ascii ? first_ascii->parse() : read_mesh(paths[0]);
             else
                 same_bytes[k] = (first_faces && same_face_bytes(paths[k], *first_faces)) ||
                                 (first_ascii && same_ascii_pose(paths[k], *first_ascii));
