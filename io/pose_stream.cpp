@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -350,17 +351,18 @@ std::optional<AsciiFirst> ascii_first(const std::string& path) {
 
 // Walks the vertex lines of the text pose open at `fd` (`size` bytes, laid out as `lines`,
 // whose header it must begin with) a 256 KiB chunk at a time in the thread's buffer, which
-// stays in cache, handing each run of n lines it took to `take(from, to, n)`. Returns the
-// offset of the tail and its first bytes, already read (in that buffer, until the thread's
-// next walk or scratch(...)), or nothing when the header differs, a line is not so, `uv` or
-// `take` says no, or the file ends first.
+// stays in cache: `step(from, end, want, taken)` is handed each chunk's whole lines [from,
+// end) (`end` just after a '\n', 64 readable bytes after it), takes at most `want` of them,
+// sets `taken` and returns where it stopped (null: a line is not so). Returns the offset of
+// the tail and its first bytes, already read (in that buffer, until the thread's next walk
+// or scratch(...)), or nothing when the header differs, `step` says no or the file ends first.
 struct Walked {
     uint64_t tail = 0;
     std::string_view read;
 };
-template <class Take>
-std::optional<Walked> walk_vertex_lines(int fd, uint64_t size, const VertexLines& lines, UvText& uv,
-                                        Take&& take) {
+template <class Step>
+std::optional<Walked> walk_vertex_lines(int fd, uint64_t size, const VertexLines& lines,
+                                        Step&& step) {
     constexpr size_t kChunk = size_t(1) << 18, kPadding = 64;
     // A '\n' before the buffer: the walk looks back from a line's start.
     char* buffer = scratch(1 + kChunk + kPadding) + 1;
@@ -388,9 +390,8 @@ std::optional<Walked> walk_vertex_lines(int fd, uint64_t size, const VertexLines
             const char* end = static_cast<const char*>(nl) + 1;
             uint64_t n = 0;
             const char* from = buffer + pos;
-            const char* stop =
-                take_vertex_lines(from, end, lines.vertex_count - taken, lines, uv, n);
-            if (!stop || !take(from, stop, n)) return std::nullopt;
+            const char* stop = step(from, end, lines.vertex_count - taken, n);
+            if (!stop) return std::nullopt;
             taken += n, pos = size_t(stop - buffer);
             if (taken == lines.vertex_count) break;
         }
@@ -410,8 +411,11 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
     if (!file.size) return false;
     const uint64_t size = *file.size;
     UvText uv = UvText::compare(first.uvs);
-    std::optional<Walked> walked = walk_vertex_lines(
-        file.fd, size, first.lines, uv, [](const char*, const char*, uint64_t) { return true; });
+    std::optional<Walked> walked =
+        walk_vertex_lines(file.fd, size, first.lines,
+                          [&](const char* from, const char* end, uint64_t want, uint64_t& taken) {
+                              return take_vertex_lines(from, end, want, first.lines, uv, taken);
+                          });
     if (!walked || !uv.complete() || size - walked->tail != first.tail.size()) return false;
     // The tail's start the walk read already, then the rest a chunk at a time.
     const std::string_view& read = walked->read;
@@ -431,8 +435,10 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
 // How to take positions straight out of the vertex lines of a text pose laid out as pose 0
 // is (an ASCII PLY or OFF, checked before the first frame by its text), giving exactly what
 // its reader gives: each x, y and z token read by the reader's own number parser, rounded to
-// float. Unset when pose 0 is not such a file or colours blend (then every keyframe is read
-// by read_mesh).
+// float. Only the tokens through the last of x, y and z are read on each line: the rest of
+// it was checked with the file before the first frame, and nothing from it is used. Unset
+// when pose 0 is not such a file, x, y or z is not a float or double property, or colours
+// blend (then every keyframe is read by read_mesh).
 struct TextDecoder {
     std::string extension;
     VertexLines lines;
@@ -441,12 +447,14 @@ struct TextDecoder {
     static std::optional<TextDecoder> make(AsciiFirst& first, bool colors) {
         if (colors) return std::nullopt;
         for (int c = 0; c < 3; ++c)
-            if (first.lines.xyz[c] < 0) return std::nullopt;
+            if (first.lines.xyz[c] < 0 || !first.lines.props[size_t(first.lines.xyz[c])].real)
+                return std::nullopt;
         return TextDecoder{first.extension, std::move(first.lines), first.tail.size()};
     }
 
-    // Keyframe `path` into positions (3 m), or false when its header or tail length is not
-    // pose 0's, or a line is not as the check took it (read_mesh then reads it and says why).
+    // Keyframe `path` into positions (3 m), or false when its header, line count or tail
+    // length is not pose 0's, or an x, y or z is not a number its reader takes (read_mesh
+    // then reads it and says why).
     bool read(const std::string& path, float* positions) const {
         if (lower_extension(path) != extension) return false;
         Fd file(path);
@@ -454,22 +462,22 @@ struct TextDecoder {
         const uint64_t size = *file.size;
         const size_t last = size_t(std::max({lines.xyz[0], lines.xyz[1], lines.xyz[2]}));
         float* to = positions;
-        UvText uv = UvText::ignore();
         std::optional<Walked> walked = walk_vertex_lines(
-            file.fd, size, lines, uv, [&](const char* from, const char* end, uint64_t n) {
+            file.fd, size, lines,
+            [&](const char* from, const char* end, uint64_t want, uint64_t& taken) -> const char* {
                 scan::Cursor c{from, end};
-                for (uint64_t v = 0; v < n; ++v) {
+                for (taken = 0; taken < want && !c.at_end(); ++taken) {
                     for (size_t k = 0; k <= last; ++k) {
                         c.skip_blanks();
                         double value;
-                        if (!c.take_double(value)) return false;
+                        if (!c.take_double(value) || std::fabs(value) > FLT_MAX) return nullptr;
                         for (int axis = 0; axis < 3; ++axis)
                             if (size_t(lines.xyz[axis]) == k) to[axis] = float(value);
                     }
                     to += 3;
                     c.skip_line();
                 }
-                return true;
+                return c.p;
             });
         return walked && size - walked->tail == tail_size &&
                size_t(to - positions) == 3 * lines.vertex_count;

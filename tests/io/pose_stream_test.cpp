@@ -179,6 +179,80 @@ TEST(PoseStream, AKeyframeRewrittenAfterTheLoadIsComparedWithPoseZeroAgain) {
     EXPECT_EQ(0, std::memcmp(p.data(), held.positions[4].data(), p.size() * 4));
 }
 
+// A text keyframe rewritten after the load: its x y z are read from its lines when they
+// are numbers its reader takes (new values are the file's values, as read_mesh reads them),
+// and it goes to its reader, whose error names it, when they are not or its lines or tail
+// are not pose 0's any more.
+TEST(PoseStream, ATextKeyframeRewrittenAfterTheLoadIsReadAsItsReaderReadsIt) {
+    const std::string dir = scratch_dir("stream_text_rewritten");
+    const int n = 300;
+    auto write = [&](const std::string& path, int k, const std::string& odd = {}, int at = -1,
+                     const std::string& faces_end = {}) {
+        std::string body;
+        char line[160];
+        for (int i = 0; i < n; ++i) {
+            std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f\n", 0.01 * i + 0.1 * k,
+                          0.5 - 0.002 * i * k, 1e-3 * i, (i % 15) / 15.0, (i / 15) / 20.0);
+            body += i == at ? odd : line;
+        }
+        for (int i = 0; i + 16 < n; i += 2) {
+            std::snprintf(line, sizeof line, "4 %d %d %d %d\n", i, i + 1, i + 16, i + 15);
+            body += line;
+        }
+        write_file(path, "ply\nformat ascii 1.0\nelement vertex " + std::to_string(n) +
+                             "\nproperty float x\nproperty float y\nproperty float z\n"
+                             "property float s\nproperty float t\nelement face " +
+                             std::to_string((n - 16 + 1) / 2) +
+                             "\nproperty list uchar int vertex_indices\nend_header\n" + body +
+                             faces_end);
+    };
+    std::vector<std::string> paths;
+    for (int k = 0; k < 4; ++k) {
+        paths.push_back(dir + "/t" + std::to_string(k) + ".ply");
+        write(paths.back(), k);
+    }
+    ThreadPool pool(2);
+    std::vector<std::string> w;
+    PoseSet streamed = load_poses_streamed(paths, pool, w);
+    ASSERT_EQ(streamed.streamed_checked_whole, 0u);
+    std::vector<float> p(streamed.position_floats()), c(streamed.color_floats());
+    auto expect_read_as_loaded = [&](const std::string& what) {
+        std::vector<std::string> w2;
+        PoseSet held = load_poses({paths[0], paths[2]}, pool, w2);
+        read_keyframe(streamed, 2, p, c);
+        EXPECT_EQ(0, std::memcmp(p.data(), held.positions[1].data(), p.size() * 4)) << what;
+    };
+    auto expect_error = [&](const std::string& what, const std::string& error) {
+        try {
+            read_keyframe(streamed, 2, p, c);
+            ADD_FAILURE() << what << ": no error";
+        } catch (const InputError& e) {
+            const std::string m = e.what();
+            EXPECT_EQ(m.rfind(paths[2] + ": ", 0), 0u) << what << ": " << m;
+            EXPECT_NE(m.find(error), std::string::npos) << what << ": " << m;
+        }
+    };
+    write(paths[2], 7);  // other positions, every line as long as before or not
+    expect_read_as_loaded("new positions");
+    write(paths[2], 2, "-0.5 +2 3e-2 0.466667 0.150000\n", 52);  // other spellings
+    expect_read_as_loaded("other number text");
+    write(paths[2], 2, "0.52 1e39 0.052 0.466667 0.150000\n", 52);
+    expect_error("y beyond float", "does not fit float");
+    write(paths[2], 2, "0.52 nan 0.052 0.466667 0.150000\n", 52);
+    expect_error("y not finite", "finite");
+    write(paths[2], 2, "0.52 0.4\n", 52);
+    expect_error("z missing", "the line ends");
+    write(paths[2], 2, {}, -1, "3 0 1 2\n");  // a longer tail: a face more than declared
+    expect_error("a longer tail", "after the last element");
+    write(paths[2], 2, "0.52 0.4 0.05 0.466667 0.150000\n0.53 0.4 0.05 0.5 0.25\n", 52);
+    expect_error("a line more", "face 0");
+    write(paths[2], 2);
+    read_keyframe(streamed, 3, p, c);  // untouched
+    std::vector<std::string> w3;
+    PoseSet held = load_poses(paths, pool, w3);
+    EXPECT_EQ(0, std::memcmp(p.data(), held.positions[3].data(), p.size() * 4));
+}
+
 // Texture coordinates are compared chunk by chunk as the vertex records are read (4 MiB at
 // a time): a pose whose UVs differ only past the first chunk is still the error, naming the
 // vertex, and equal ones load with pose 0's UVs.
