@@ -49,76 +49,77 @@ bool same(P2 a, P2 b) {
     return a.x == b.x && a.y == b.y;
 }
 
+// Projects polygon idx[0, n) onto the plane of its Newell normal, into out[0, n), with a
+// basis (u, v) such that u x v is the normal: the polygon's own winding becomes
+// counter-clockwise in 2D. Inlined, so that the quads' call is unrolled.
+[[gnu::always_inline]] inline void project(const float* positions, const uint32_t* idx, size_t n,
+                                           P2* out) {
+    double nx = 0, ny = 0, nz = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const float* a = positions + 3 * size_t(idx[i]);
+        const float* b = positions + 3 * size_t(idx[i + 1 < n ? i + 1 : 0]);
+        nx += (double(a[1]) - b[1]) * (double(a[2]) + b[2]);
+        ny += (double(a[2]) - b[2]) * (double(a[0]) + b[0]);
+        nz += (double(a[0]) - b[0]) * (double(a[1]) + b[1]);
+    }
+    double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+    if (len > 0) {
+        nx /= len, ny /= len, nz /= len;
+    } else {
+        nx = 0, ny = 0, nz = 1;  // no area at all: any plane will do
+    }
+    // u: perpendicular to n, built from the axis n is least aligned with.
+    double ax = 0, ay = 0, az = 0;
+    if (std::fabs(nx) <= std::fabs(ny) && std::fabs(nx) <= std::fabs(nz))
+        ax = 1;
+    else if (std::fabs(ny) <= std::fabs(nz))
+        ay = 1;
+    else
+        az = 1;
+    double ux = ay * nz - az * ny, uy = az * nx - ax * nz, uz = ax * ny - ay * nx;
+    double ul = std::sqrt(ux * ux + uy * uy + uz * uz);
+    ux /= ul, uy /= ul, uz /= ul;
+    double vx = ny * uz - nz * uy, vy = nz * ux - nx * uz, vz = nx * uy - ny * ux;
+    // Relative to the first vertex, so far-from-origin polygons keep their precision.
+    const float* o = positions + 3 * size_t(idx[0]);
+    for (size_t i = 0; i < n; ++i) {
+        const float* p = positions + 3 * size_t(idx[i]);
+        double dx = double(p[0]) - o[0], dy = double(p[1]) - o[1], dz = double(p[2]) - o[2];
+        out[i] = {dx * ux + dy * uy + dz * uz, dx * vx + dy * vy + dz * vz};
+    }
+}
+
+// Every corner of pts[0, n) turns left by more than kStraight and the turns add up to one
+// full turn (a pentagram turns left everywhere too, but twice around). For a quad, left
+// turns everywhere are enough: its four turns, each in (0, pi), add up to a multiple of
+// 2 pi below 4 pi, so to one full turn.
+[[gnu::always_inline]] inline bool is_strictly_convex(const P2* pts, size_t n) {
+    double total = 0;
+    for (size_t i = 0; i < n; ++i) {
+        P2 a = pts[i > 0 ? i - 1 : n - 1], b = pts[i], c = pts[i + 1 < n ? i + 1 : 0];
+        if (!turns_left(a, b, c)) return false;
+        if (n == 4) continue;
+        double ex = b.x - a.x, ey = b.y - a.y, fx = c.x - b.x, fy = c.y - b.y;
+        total += std::atan2(ex * fy - ey * fx, ex * fx + ey * fy);
+    }
+    return n == 4 || std::fabs(total - 2 * std::numbers::pi) < 1e-6;
+}
+
 class PolygonTriangulator {
 public:
     PolygonTriangulator(const float* positions, std::vector<uint32_t>& out)
         : positions_(positions), out_(out) {}
 
     void run(const uint32_t* idx, size_t n) {
-        project(idx, n);
-        if (is_strictly_convex())
+        pts_.resize(n);
+        project(positions_, idx, n, pts_.data());
+        if (is_strictly_convex(pts_.data(), n))
             for (size_t i = 1; i + 1 < n; ++i) emit(idx[0], idx[i], idx[i + 1]);
         else
             clip_ears(idx, n);
     }
 
 private:
-    // Projects onto the plane of the Newell normal with a basis (u, v) such that u x v is
-    // the normal: the polygon's own winding becomes counter-clockwise in 2D.
-    void project(const uint32_t* idx, size_t n) {
-        double nx = 0, ny = 0, nz = 0;
-        for (size_t i = 0; i < n; ++i) {
-            const float* a = positions_ + 3 * size_t(idx[i]);
-            const float* b = positions_ + 3 * size_t(idx[i + 1 < n ? i + 1 : 0]);
-            nx += (double(a[1]) - b[1]) * (double(a[2]) + b[2]);
-            ny += (double(a[2]) - b[2]) * (double(a[0]) + b[0]);
-            nz += (double(a[0]) - b[0]) * (double(a[1]) + b[1]);
-        }
-        double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-        if (len > 0) {
-            nx /= len, ny /= len, nz /= len;
-        } else {
-            nx = 0, ny = 0, nz = 1;  // no area at all: any plane will do
-        }
-        // u: perpendicular to n, built from the axis n is least aligned with.
-        double ax = 0, ay = 0, az = 0;
-        if (std::fabs(nx) <= std::fabs(ny) && std::fabs(nx) <= std::fabs(nz))
-            ax = 1;
-        else if (std::fabs(ny) <= std::fabs(nz))
-            ay = 1;
-        else
-            az = 1;
-        double ux = ay * nz - az * ny, uy = az * nx - ax * nz, uz = ax * ny - ay * nx;
-        double ul = std::sqrt(ux * ux + uy * uy + uz * uz);
-        ux /= ul, uy /= ul, uz /= ul;
-        double vx = ny * uz - nz * uy, vy = nz * ux - nx * uz, vz = nx * uy - ny * ux;
-        // Relative to the first vertex, so far-from-origin polygons keep their precision.
-        const float* o = positions_ + 3 * size_t(idx[0]);
-        pts_.resize(n);
-        for (size_t i = 0; i < n; ++i) {
-            const float* p = positions_ + 3 * size_t(idx[i]);
-            double dx = double(p[0]) - o[0], dy = double(p[1]) - o[1], dz = double(p[2]) - o[2];
-            pts_[i] = {dx * ux + dy * uy + dz * uz, dx * vx + dy * vy + dz * vz};
-        }
-    }
-
-    // Every corner turns left by more than kStraight and the turns add up to one full turn
-    // (a pentagram turns left everywhere too, but twice around).
-    // For a quad, left turns everywhere are enough: its four turns, each in (0, pi), add up
-    // to a multiple of 2 pi below 4 pi, so to one full turn.
-    bool is_strictly_convex() const {
-        size_t n = pts_.size();
-        double total = 0;
-        for (size_t i = 0; i < n; ++i) {
-            P2 a = pts_[i > 0 ? i - 1 : n - 1], b = pts_[i], c = pts_[i + 1 < n ? i + 1 : 0];
-            if (!turns_left(a, b, c)) return false;
-            if (n == 4) continue;
-            double ex = b.x - a.x, ey = b.y - a.y, fx = c.x - b.x, fy = c.y - b.y;
-            total += std::atan2(ex * fy - ey * fx, ex * fx + ey * fy);
-        }
-        return n == 4 || std::fabs(total - 2 * std::numbers::pi) < 1e-6;
-    }
-
     bool is_ear(size_t a, size_t b, size_t c) const {
         if (!turns_left(pts_[a], pts_[b], pts_[c])) return false;
         for (size_t q = next_[c]; q != a; q = next_[q]) {
@@ -203,6 +204,18 @@ std::vector<uint32_t> triangulate(const float* positions, size_t vertex_count,
             if (idx[0] != idx[1] && idx[1] != idx[2] && idx[0] != idx[2])
                 out.insert(out.end(), {idx[0], idx[1], idx[2]});
             continue;
+        }
+        if (n == 4) {  // most faces of most meshes: the same steps, unrolled, in registers
+            P2 q[4];
+            project(positions, idx, 4, q);
+            if (is_strictly_convex(q, 4)) {
+                for (size_t i = 1; i < 3; ++i) {
+                    const uint32_t a = idx[0], b = idx[i], c = idx[i + 1];
+                    if (a == b || b == c || a == c) continue;
+                    out.push_back(a), out.push_back(b), out.push_back(c);
+                }
+                continue;
+            }
         }
         polygon.run(idx, n);
     }
