@@ -432,49 +432,79 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
     return true;
 }
 
-// How to take positions straight out of the vertex lines of a text pose laid out as pose 0
-// is (an ASCII PLY or OFF, checked before the first frame by its text), giving exactly what
-// its reader gives: each x, y and z token read by the reader's own number parser, rounded to
-// float. Only the tokens through the last of x, y and z are read on each line: the rest of
-// it was checked with the file before the first frame, and nothing from it is used. Unset
-// when pose 0 is not such a file, x, y or z is not a float or double property, or colours
-// blend (then every keyframe is read by read_mesh).
+// How to take positions (and colours) straight out of the vertex lines of a text pose laid
+// out as pose 0 is (an ASCII PLY or OFF, checked before the first frame by its text), giving
+// exactly what its reader gives: each token through the last of x, y, z (and the colours)
+// read by the reader's own number parsers, coordinates rounded to float, colours as the
+// reader scales them (integers / their type's maximum, clamped to [0, 1]). The rest of the
+// line was checked with the file before the first frame, and nothing from it is used. Unset
+// when pose 0 is not such a file, or x, y or z is not a float or double property (then
+// every keyframe is read by read_mesh).
 struct TextDecoder {
     std::string extension;
     VertexLines lines;
     uint64_t tail_size = 0;
+    bool colors = false;  // red, green, blue (and alpha) read too
+    size_t last = 0;      // the last property read on each line
 
     static std::optional<TextDecoder> make(AsciiFirst& first, bool colors) {
-        if (colors) return std::nullopt;
-        for (int c = 0; c < 3; ++c)
-            if (first.lines.xyz[c] < 0 || !first.lines.props[size_t(first.lines.xyz[c])].real)
-                return std::nullopt;
-        return TextDecoder{first.extension, std::move(first.lines), first.tail.size()};
+        const VertexLines& l = first.lines;
+        size_t last = 0;
+        for (int c = 0; c < 3; ++c) {
+            if (l.xyz[c] < 0 || !l.props[size_t(l.xyz[c])].real) return std::nullopt;
+            last = std::max(last, size_t(l.xyz[c]));
+        }
+        if (colors) {
+            for (int c = 0; c < 3; ++c)
+                if (l.color[c] < 0) return std::nullopt;
+            for (int c = 0; c < 4; ++c)
+                if (l.color[c] >= 0) last = std::max(last, size_t(l.color[c]));
+        }
+        return TextDecoder{first.extension, std::move(first.lines), first.tail.size(), colors,
+                           last};
     }
 
-    // Keyframe `path` into positions (3 m), or false when its header, line count or tail
-    // length is not pose 0's, or an x, y or z is not a number its reader takes (read_mesh
-    // then reads it and says why).
-    bool read(const std::string& path, float* positions) const {
-        if (lower_extension(path) != extension) return false;
+    // Keyframe `path` into positions (3 m) and, when colours blend, colours (4 m), or false
+    // when its header, line count or tail length is not pose 0's, or a value read is not
+    // one its reader takes (read_mesh then reads it and says why).
+    bool read(const std::string& path, float* positions, float* rgba) const {
+        if (lower_extension(path) != extension || colors != (rgba != nullptr)) return false;
         Fd file(path);
         if (!file.size) return false;
         const uint64_t size = *file.size;
-        const size_t last = size_t(std::max({lines.xyz[0], lines.xyz[1], lines.xyz[2]}));
+        // What each property through `last` is to the decoder: 0..2 x y z, 3..6 a colour.
+        int role[64];
+        if (last >= std::size(role)) return false;
+        std::fill(role, role + last + 1, -1);
+        for (int c = 0; c < 3; ++c) role[lines.xyz[c]] = c;
+        for (int c = 0; colors && c < 4; ++c)
+            if (lines.color[c] >= 0) role[lines.color[c]] = 3 + c;
         float* to = positions;
+        float* color = rgba;
         std::optional<Walked> walked = walk_vertex_lines(
             file.fd, size, lines,
             [&](const char* from, const char* end, uint64_t want, uint64_t& taken) -> const char* {
                 scan::Cursor c{from, end};
                 for (taken = 0; taken < want && !c.at_end(); ++taken) {
+                    if (colors) color[3] = 1.0f;  // no alpha: opaque
                     for (size_t k = 0; k <= last; ++k) {
+                        const VertexLines::Prop& prop = lines.props[k];
                         c.skip_blanks();
                         double value;
-                        if (!c.take_double(value) || std::fabs(value) > FLT_MAX) return nullptr;
-                        for (int axis = 0; axis < 3; ++axis)
-                            if (size_t(lines.xyz[axis]) == k) to[axis] = float(value);
+                        if (prop.real) {
+                            if (!c.take_double(value) || std::fabs(value) > FLT_MAX) return nullptr;
+                        } else {
+                            int64_t i;
+                            if (!c.take_int(i) || i < prop.lo || i > prop.hi) return nullptr;
+                            value = double(i) / double(prop.hi);
+                        }
+                        if (role[k] >= 3)
+                            color[role[k] - 3] = float(std::fmin(1.0, std::fmax(0.0, value)));
+                        else if (role[k] >= 0)
+                            to[role[k]] = float(value);
                     }
                     to += 3;
+                    if (colors) color += 4;
                     c.skip_line();
                 }
                 return c.p;
@@ -622,8 +652,10 @@ public:
             if (blend_colors_) append_split(colors, 4, m);
             return;
         }
-        if (text_decoder_ && text_decoder_->read(paths_.at(k), positions.data())) {
+        if (text_decoder_ && text_decoder_->read(paths_.at(k), positions.data(),
+                                                 blend_colors_ ? colors.data() : nullptr)) {
             append_split(positions, 3, m);
+            if (blend_colors_) append_split(colors, 4, m);
             return;
         }
         Mesh mesh = read_mesh(paths_.at(k));

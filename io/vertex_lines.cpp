@@ -71,6 +71,11 @@ std::optional<VertexLines> ascii_ply_layout(std::string_view file) {
             for (int k = 0; k < 3; ++k)
                 if (b == std::string(1, char('x' + k)) && ply.xyz[k] < 0)
                     ply.xyz[k] = int(ply.props.size());
+            static const char* const colors[4] = {"red", "green", "blue", "alpha"};
+            for (int k = 0; k < 4; ++k)
+                if ((b == colors[k] || b == std::string("diffuse_") + colors[k]) &&
+                    ply.color[k] < 0)
+                    ply.color[k] = int(ply.props.size());
             ply.props.push_back({!kb::ply::is_integer(type), kb::ply::type_min(type),
                                  kb::ply::type_max(type), is_ply_uv_name(b)});
         }

@@ -27,7 +27,8 @@ struct VertexLines {
     std::string header;  // through the newline after end_header, or after the OFF counts
     uint64_t vertex_count = 0;
     std::vector<Prop> props;
-    int xyz[3] = {-1, -1, -1};  // the properties the reader takes for x, y and z
+    int xyz[3] = {-1, -1, -1};        // the properties the reader takes for x, y and z
+    int color[4] = {-1, -1, -1, -1};  // and for red, green, blue and alpha (PLY), or -1
     // Every property a float or double and the texture coordinates, if any, the last ones
     // on the line: its lines are classified 64 bytes at a time (take_vertex_lines).
     bool blockwise = false;

@@ -179,6 +179,45 @@ TEST(PoseStream, AKeyframeRewrittenAfterTheLoadIsComparedWithPoseZeroAgain) {
     EXPECT_EQ(0, std::memcmp(p.data(), held.positions[4].data(), p.size() * 4));
 }
 
+// Colours read from text keyframes as the reader reads them: each colour's first property
+// of either name, integers over their type's maximum, reals clamped to [0, 1], no alpha
+// opaque; the others on the line skipped.
+TEST(PoseStream, TextColoursAreReadAsTheReaderReadsThem) {
+    const std::string dir = scratch_dir("stream_text_colours");
+    for (const bool alpha : {false, true}) {
+        std::vector<std::string> paths;
+        for (int k = 0; k < 4; ++k) {
+            std::string text =
+                "ply\nformat ascii 1.0\nelement vertex 40\nproperty float x\n"
+                "property float y\nproperty float z\nproperty ushort diffuse_red\n"
+                "property uchar red\nproperty float green\nproperty char blue\n" +
+                std::string(alpha ? "property double alpha\n" : "") +
+                "property float nx\nelement face 19\n"
+                "property list uchar int vertex_indices\nend_header\n";
+            char line[160];
+            for (int i = 0; i < 40; ++i) {
+                const std::string a = alpha ? std::to_string(0.03 * (i - k)) + " " : "";
+                std::snprintf(line, sizeof line, "%d %.4f %g %d %d %.3f %d %s0.5\n", i % 20,
+                              0.25 * k + 0.01 * i, i < 20 ? 0.0 : 1.0, (i * 977 + k * 131) % 65536,
+                              (i * 7) % 256, -0.5 + 0.05 * (i + k), (i * 13 + k) % 256 - 128,
+                              a.c_str());
+                text += line;
+            }
+            for (int i = 0; i < 19; ++i)
+                text += "4 " + std::to_string(i) + " " + std::to_string(i + 1) + " " +
+                        std::to_string(i + 21) + " " + std::to_string(i + 20) + "\n";
+            paths.push_back(dir + "/c" + std::to_string(alpha) + std::to_string(k) + ".ply");
+            write_file(paths.back(), text);
+        }
+        expect_same_keyframes(paths);
+        ThreadPool pool(2);
+        std::vector<std::string> w;
+        PoseSet streamed = load_poses_streamed(paths, pool, w);
+        EXPECT_TRUE(streamed.blends_colors());
+        EXPECT_EQ(streamed.streamed_checked_whole, 0u);
+    }
+}
+
 // A text keyframe rewritten after the load: its x y z are read from its lines when they
 // are numbers its reader takes (new values are the file's values, as read_mesh reads them),
 // and it goes to its reader, whose error names it, when they are not or its lines or tail
