@@ -71,6 +71,19 @@ bool read_at(int fd, char* to, size_t n, uint64_t offset) {
     return true;
 }
 
+// True when the n bytes of the file open at `fd` from `offset` are `want`'s, read 256 KiB at
+// a time into the thread's buffer 0.
+bool same_bytes_at(int fd, uint64_t offset, const char* want, size_t n) {
+    constexpr size_t kChunk = size_t(1) << 18;
+    char* chunk = scratch(kChunk);
+    for (size_t done = 0; done < n; done += kChunk) {
+        const size_t k = std::min(kChunk, n - done);
+        if (!read_at(fd, chunk, k, offset + done) || std::memcmp(chunk, want + done, k) != 0)
+            return false;
+    }
+    return true;
+}
+
 // Where a binary PLY's face section starts: the header (its bytes, through the newline after
 // end_header) and the offset of the first byte after the records of the elements before
 // "face", when all of those have fixed-size records. The file's size too.
@@ -267,13 +280,7 @@ bool same_face_bytes(const std::string& path, const FaceBytes& first) {
     if (!layout || layout->header != first.layout.header || layout->size != first.layout.size ||
         layout->faces_at != first.layout.faces_at)
         return false;
-    constexpr size_t kChunk = size_t(1) << 22;
-    char* chunk = scratch(kChunk);
-    for (size_t at = 0; at < first.size; at += kChunk) {
-        const size_t n = std::min(kChunk, first.size - at);
-        if (!read_at(file.fd, chunk, n, layout->faces_at + at)) return false;
-        if (std::memcmp(chunk, first.bytes.get() + at, n) != 0) return false;
-    }
+    if (!same_bytes_at(file.fd, layout->faces_at, first.bytes.get(), first.size)) return false;
     size_t at = 0;  // compared chunk by chunk, as they are read
     return uv_chunks(file.fd, *layout,
                      [&](const char* uvs, size_t n) {
@@ -420,16 +427,9 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
     // The tail's start the walk read already, then the rest a chunk at a time.
     const std::string_view& read = walked->read;
     const size_t have = std::min(read.size(), first.tail.size());
-    if (std::memcmp(read.data(), first.tail.data(), have) != 0) return false;
-    constexpr size_t kChunk = size_t(1) << 18;
-    char* chunk = scratch(kChunk);
-    for (size_t done = have; done < first.tail.size(); done += kChunk) {
-        const size_t n = std::min(kChunk, first.tail.size() - done);
-        if (!read_at(file.fd, chunk, n, walked->tail + done) ||
-            std::memcmp(chunk, first.tail.data() + done, n) != 0)
-            return false;
-    }
-    return true;
+    return std::memcmp(read.data(), first.tail.data(), have) == 0 &&
+           same_bytes_at(file.fd, walked->tail + have, first.tail.data() + have,
+                         first.tail.size() - have);
 }
 
 // How to take positions (and colours) straight out of the vertex lines of a text pose laid
@@ -443,7 +443,7 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
 struct TextDecoder {
     std::string extension;
     VertexLines lines;
-    uint64_t tail_size = 0;
+    std::string tail;     // pose 0's, from its first face line on
     bool colors = false;  // red, green, blue (and alpha) read too
     size_t last = 0;      // the last property read on each line
 
@@ -460,13 +460,13 @@ struct TextDecoder {
             for (int c = 0; c < 4; ++c)
                 if (l.color[c] >= 0) last = std::max(last, size_t(l.color[c]));
         }
-        return TextDecoder{first.extension, std::move(first.lines), first.tail.size(), colors,
+        return TextDecoder{first.extension, std::move(first.lines), std::move(first.tail), colors,
                            last};
     }
 
     // Keyframe `path` into positions (3 m) and, when colours blend, colours (4 m), or false
-    // when its header, line count or tail length is not pose 0's, or a value read is not
-    // one its reader takes (read_mesh then reads it and says why).
+    // when its header, line count or tail is not pose 0's, or a value read is not one its
+    // reader takes (read_mesh then reads it and says why).
     bool read(const std::string& path, float* positions, float* rgba) const {
         if (lower_extension(path) != extension || colors != (rgba != nullptr)) return false;
         Fd file(path);
@@ -509,8 +509,13 @@ struct TextDecoder {
                 }
                 return c.p;
             });
-        return walked && size - walked->tail == tail_size &&
-               size_t(to - positions) == 3 * lines.vertex_count;
+        if (!walked || size - walked->tail != tail.size() ||
+            size_t(to - positions) != 3 * lines.vertex_count)
+            return false;
+        // The faces on, pose 0's still (the file may have changed since the check).
+        const size_t have = std::min(walked->read.size(), tail.size());
+        return std::memcmp(walked->read.data(), tail.data(), have) == 0 &&
+               same_bytes_at(file.fd, walked->tail + have, tail.data() + have, tail.size() - have);
     }
 };
 
@@ -523,6 +528,9 @@ struct VertexDecoder {
     uint32_t xyz[3] = {0, 0, 0};
     int color[4] = {-1, -1, -1, -1};  // offsets, -1: none (alpha: 1)
     bool color_bytes = false;         // uchar colours, else float
+    // Pose 0's face section, [faces_at, size): compared again as each keyframe is read.
+    std::unique_ptr<char[]> faces;
+    size_t faces_size = 0;
 
     static std::optional<VertexDecoder> make(const PlyLayout& layout, bool colors) {
         if (!layout.little_endian || std::endian::native != std::endian::little ||
@@ -566,8 +574,8 @@ struct VertexDecoder {
     }
 
     // Keyframe `path` into positions (3 m) and colours (4 m, or empty), or false when its
-    // header or size is not pose 0's, or a value is not finite (read_mesh then reads it
-    // and says why).
+    // header, size or face bytes are not pose 0's, or a value is not finite (read_mesh then
+    // reads it and says why).
     bool read(const std::string& path, float* positions, float* colors) const {
         Fd file(path);
         std::optional<PlyLayout> l = binary_ply_layout(file);
@@ -602,7 +610,8 @@ struct VertexDecoder {
                 }
             }
         }
-        return true;
+        // The faces, pose 0's still (the file may have changed since the check).
+        return same_bytes_at(file.fd, layout.faces_at, faces.get(), faces_size);
     }
 };
 
@@ -621,13 +630,16 @@ Mesh topology_of(const Mesh& mesh) {
 
 // Reads keyframe k from its file when the window asks, extended by the vertices
 // split_corner_uvs added. A binary PLY with pose 0's header and size (checked before the
-// first frame by its face and texture coordinate bytes) has only its vertex records read,
-// and a text pose with pose 0's header and tail length (checked by its text) only the x y z
-// of its vertex lines; any other file is read whole and compared with pose 0 again: with
-// pose 0's topology as the load kept it when some keyframe is read that way from the start
-// (no decoder, or a pose whose bytes differ), else with pose 0's file read again the first
-// time one is (a keyframe file that changed since the load), so that a bake of poses from
-// one exporter holds no second copy of the faces.
+// first frame by its face and texture coordinate bytes) has only its vertex records read and
+// its face bytes compared with pose 0's again, and a text pose with pose 0's header and
+// tail length (checked by its text) only the values through x y z (and colours) of its
+// vertex lines, and its tail compared again: a file rewritten since the check with other
+// faces is caught, its texture coordinates (pose 0's in every output) are not looked at
+// again. Any other file is read whole and compared with pose 0 again: with pose 0's
+// topology as the load kept it when some keyframe is read that way from the start (no
+// decoder, or a pose whose bytes differ), else with pose 0's file read again the first time
+// one is (a keyframe file that changed since the load), so that a bake of poses from one
+// exporter holds pose 0's faces once as parsed and once as the file's bytes.
 class FileKeySource final : public KeySource {
 public:
     FileKeySource(std::vector<std::string> paths, std::optional<Mesh> first, size_t vertices,
@@ -762,9 +774,6 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     });
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
-    std::optional<PlyLayout> first_layout;
-    if (first_faces) first_layout = std::move(first_faces->layout);
-    first_faces.reset();
 
     // Colours blend when every pose has them; the warnings load_poses gives otherwise.
     bool all_colors = first_colors;
@@ -780,7 +789,12 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
 
     const bool colors_blend = all_colors && p > 1;
     std::optional<VertexDecoder> decoder;
-    if (first_layout) decoder = VertexDecoder::make(*first_layout, colors_blend);
+    if (first_faces) decoder = VertexDecoder::make(first_faces->layout, colors_blend);
+    if (decoder) {  // pose 0's faces, which the keyframes' are compared with again as read
+        decoder->faces = std::move(first_faces->bytes);
+        decoder->faces_size = first_faces->size;
+    }
+    first_faces.reset();
     std::optional<TextDecoder> text_decoder;
     if (first_ascii) text_decoder = TextDecoder::make(*first_ascii, colors_blend);
     first_ascii.reset();

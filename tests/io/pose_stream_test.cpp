@@ -177,6 +177,20 @@ TEST(PoseStream, AKeyframeRewrittenAfterTheLoadIsComparedWithPoseZeroAgain) {
     }
     read_keyframe(streamed, 4, p, c);  // untouched: its vertex records, as before
     EXPECT_EQ(0, std::memcmp(p.data(), held.positions[4].data(), p.size() * 4));
+    // Keyframe 1 rewritten by the same exporter (header and size as before) with a face
+    // turned around: its faces are compared again as it is read, and it is the error.
+    Mesh turned = same;
+    turned.positions.assign(held.positions[1].begin(), held.positions[1].end());
+    turned.colors.assign(held.colors[1].begin(), held.colors[1].end());
+    std::reverse(turned.face_indices.begin(), turned.face_indices.begin() + 3);
+    write_blender_ply(paths[1], turned);
+    try {
+        read_keyframe(streamed, 1, p, c);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_EQ(m.rfind(paths[1] + ": face 0", 0), 0u) << m;
+    }
 }
 
 // Colours read from text keyframes as the reader reads them: each colour's first property
@@ -281,6 +295,15 @@ TEST(PoseStream, ATextKeyframeRewrittenAfterTheLoadIsReadAsItsReaderReadsIt) {
     expect_error("y not finite", "finite");
     write(paths[2], 2, "0.52 0.4\n", 52);
     expect_error("z missing", "the line ends");
+    write(paths[2], 2);  // a face turned around: the tail as long as before
+    {
+        std::string text = read_file(paths[2]);
+        const size_t face = text.find("\n4 0 1 16 15\n");
+        ASSERT_NE(face, std::string::npos);
+        text.replace(face, 13, "\n4 15 16 1 0\n");
+        write_file(paths[2], text);
+    }
+    expect_error("a face turned", "face 0");
     write(paths[2], 2, {}, -1, "3 0 1 2\n");  // a longer tail: a face more than declared
     expect_error("a longer tail", "after the last element");
     write(paths[2], 2, "0.52 0.4 0.05 0.466667 0.150000\n0.53 0.4 0.05 0.5 0.25\n", 52);
