@@ -289,8 +289,9 @@ inline unsigned nth_highest(uint64_t mask, size_t n) {
 
 // The blockwise walk. A block's bytes are classified, and a byte is marked bad when it breaks
 // the shape of [-]digits[.digits] tokens between blanks (at least one digit; one '.'; a '-'
-// only first, followed by a digit or '.'; no run of 16 digits, so no whole part over 1e30; a
-// '\r' only before the '\n'). A line with no bad byte and the declared number of tokens holds
+// only first, followed by a digit or '.'; no run of 16 digits inside one block, so no run of
+// more than 30 digits across two and no whole part of 1e30 or more; a '\r' only before the
+// '\n'). A line with no bad byte and the declared number of tokens holds
 // only numbers the reader takes (a subset of take_plain_number's); any other line is taken a
 // token at a time, which decides it. The texture coordinates, the last properties, are the
 // line from the first one's token start (the uvs-th last) through the '\n'.
