@@ -31,14 +31,52 @@ namespace kb {
 
 namespace {
 
+// What a regular file's metadata says of its bytes, as make and rsync read it: a write
+// changes its modification and change times, a replacement its inode. Two equal stamps of a
+// file taken at different times mean the same bytes, unless it was written within a
+// timestamp's granularity of the first (its times would not move): only a stamp of a file
+// untouched for 2 s before it was taken is kept (`settled`), like git's racy entries.
+struct FileStamp {
+    dev_t dev = 0;
+    ino_t ino = 0;
+    off_t size = 0;
+    timespec mtime{}, ctime{};
+
+    static std::optional<FileStamp> settled(const struct stat& st) {
+        timespec now{};
+        clock_gettime(CLOCK_REALTIME, &now);
+        auto older = [&](const timespec& t) {  // by 2 s: FAT keeps times in 2 s steps
+            return (now.tv_sec - t.tv_sec) * 1000000000LL + (now.tv_nsec - t.tv_nsec) >=
+                   2000000000LL;
+        };
+        if (!older(st.st_mtim) || !older(st.st_ctim)) return std::nullopt;
+        return FileStamp{st.st_dev, st.st_ino, st.st_size, st.st_mtim, st.st_ctim};
+    }
+    bool operator==(const FileStamp& o) const {
+        auto same = [](const timespec& a, const timespec& b) {
+            return a.tv_sec == b.tv_sec && a.tv_nsec == b.tv_nsec;
+        };
+        return dev == o.dev && ino == o.ino && size == o.size && same(mtime, o.mtime) &&
+               same(ctime, o.ctime);
+    }
+};
+
 // A file open for reading, closed on scope exit, with its size when it is a regular file
-// (unset when it could not be opened or is not one: a pipe or a device is read whole).
+// (unset when it could not be opened or is not one: a pipe or a device is read whole) and
+// its settled stamp, if it has one.
 struct Fd {
     int fd = -1;
     std::optional<uint64_t> size;
+    std::optional<FileStamp> stamp;
     explicit Fd(const std::string& path) : fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
         struct stat st;
-        if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) size = uint64_t(st.st_size);
+        if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return;
+        size = uint64_t(st.st_size);
+        stamp = FileStamp::settled(st);
+    }
+    // True when the file has a settled stamp, and it is `checked`.
+    bool unchanged_since(const std::optional<FileStamp>& checked) const {
+        return checked && stamp && *stamp == *checked;
     }
     ~Fd() {
         if (fd >= 0) ::close(fd);
@@ -274,8 +312,10 @@ std::optional<FaceBytes> face_bytes(const std::string& path) {
 // True when the pose at `path` is pose 0's header, face section and per-vertex texture
 // coordinates byte for byte: its faces, texture coordinates, materials and colour properties
 // are pose 0's.
-bool same_face_bytes(const std::string& path, const FaceBytes& first) {
+bool same_face_bytes(const std::string& path, const FaceBytes& first,
+                     std::optional<FileStamp>& stamp) {
     Fd file(path);
+    stamp = file.stamp;
     std::optional<PlyLayout> layout = binary_ply_layout(file);
     if (!layout || layout->header != first.layout.header || layout->size != first.layout.size ||
         layout->faces_at != first.layout.faces_at)
@@ -412,9 +452,11 @@ std::optional<Walked> walk_vertex_lines(int fd, uint64_t size, const VertexLines
 // byte for byte: its counts, faces, texture coordinates, materials and colour properties
 // are pose 0's, and every vertex value reads (its positions are read when it enters the
 // window).
-bool same_ascii_pose(const std::string& path, const AsciiFirst& first) {
+bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
+                     std::optional<FileStamp>& stamp) {
     if (lower_extension(path) != first.extension) return false;
     Fd file(path);
+    stamp = file.stamp;
     if (!file.size) return false;
     const uint64_t size = *file.size;
     UvText uv = UvText::compare(first.uvs);
@@ -467,7 +509,8 @@ struct TextDecoder {
     // Keyframe `path` into positions (3 m) and, when colours blend, colours (4 m), or false
     // when its header, line count or tail is not pose 0's, or a value read is not one its
     // reader takes (read_mesh then reads it and says why).
-    bool read(const std::string& path, float* positions, float* rgba) const {
+    bool read(const std::string& path, float* positions, float* rgba,
+              const std::optional<FileStamp>& checked) const {
         if (lower_extension(path) != extension || colors != (rgba != nullptr)) return false;
         Fd file(path);
         if (!file.size) return false;
@@ -512,7 +555,8 @@ struct TextDecoder {
         if (!walked || size - walked->tail != tail.size() ||
             size_t(to - positions) != 3 * lines.vertex_count)
             return false;
-        // The faces on, pose 0's still (the file may have changed since the check).
+        // The faces on, pose 0's still, unless the file is as it was checked.
+        if (file.unchanged_since(checked)) return true;
         const size_t have = std::min(walked->read.size(), tail.size());
         return std::memcmp(walked->read.data(), tail.data(), have) == 0 &&
                same_bytes_at(file.fd, walked->tail + have, tail.data() + have, tail.size() - have);
@@ -576,7 +620,8 @@ struct VertexDecoder {
     // Keyframe `path` into positions (3 m) and colours (4 m, or empty), or false when its
     // header, size or face bytes are not pose 0's, or a value is not finite (read_mesh then
     // reads it and says why).
-    bool read(const std::string& path, float* positions, float* colors) const {
+    bool read(const std::string& path, float* positions, float* colors,
+              const std::optional<FileStamp>& checked) const {
         Fd file(path);
         std::optional<PlyLayout> l = binary_ply_layout(file);
         if (!l || l->header != layout.header || l->size != layout.size) return false;
@@ -610,8 +655,9 @@ struct VertexDecoder {
                 }
             }
         }
-        // The faces, pose 0's still (the file may have changed since the check).
-        return same_bytes_at(file.fd, layout.faces_at, faces.get(), faces_size);
+        // The faces, pose 0's still, unless the file is as it was checked.
+        return file.unchanged_since(checked) ||
+               same_bytes_at(file.fd, layout.faces_at, faces.get(), faces_size);
     }
 };
 
@@ -644,14 +690,16 @@ class FileKeySource final : public KeySource {
 public:
     FileKeySource(std::vector<std::string> paths, std::optional<Mesh> first, size_t vertices,
                   std::vector<uint32_t> split_sources, bool blend_colors,
-                  std::optional<VertexDecoder> decoder, std::optional<TextDecoder> text_decoder)
+                  std::optional<VertexDecoder> decoder, std::optional<TextDecoder> text_decoder,
+                  std::vector<std::optional<FileStamp>> stamps)
         : paths_(std::move(paths)),
           first_(std::move(first)),
           vertices_(vertices),
           split_sources_(std::move(split_sources)),
           blend_colors_(blend_colors),
           decoder_(std::move(decoder)),
-          text_decoder_(std::move(text_decoder)) {}
+          text_decoder_(std::move(text_decoder)),
+          stamps_(std::move(stamps)) {}
 
     void read(size_t k, std::span<float> positions, std::span<float> colors) const override {
         const size_t m = vertices_, added = split_sources_.size();
@@ -659,13 +707,14 @@ public:
             colors.size() != (blend_colors_ ? 4 * (m + added) : 0))
             throw std::logic_error("FileKeySource: arrays of another size");
         if (decoder_ && decoder_->read(paths_.at(k), positions.data(),
-                                       blend_colors_ ? colors.data() : nullptr)) {
+                                       blend_colors_ ? colors.data() : nullptr, stamps_.at(k))) {
             append_split(positions, 3, m);
             if (blend_colors_) append_split(colors, 4, m);
             return;
         }
-        if (text_decoder_ && text_decoder_->read(paths_.at(k), positions.data(),
-                                                 blend_colors_ ? colors.data() : nullptr)) {
+        if (text_decoder_ &&
+            text_decoder_->read(paths_.at(k), positions.data(),
+                                blend_colors_ ? colors.data() : nullptr, stamps_.at(k))) {
             append_split(positions, 3, m);
             if (blend_colors_) append_split(colors, 4, m);
             return;
@@ -716,6 +765,7 @@ private:
     bool blend_colors_;
     std::optional<VertexDecoder> decoder_;
     std::optional<TextDecoder> text_decoder_;
+    std::vector<std::optional<FileStamp>> stamps_;  // of the poses checked by their bytes
 };
 
 }  // namespace
@@ -732,13 +782,15 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     Mesh mesh;
     std::exception_ptr first_error;
     std::vector<char> same_bytes(p, 0);
+    std::vector<std::optional<FileStamp>> stamps(p);  // of the poses as they were checked
     pool.run(p, [&](size_t k) {
         try {
             if (k == 0)
                 mesh = first_ascii ? first_ascii->parse() : read_mesh(paths[0]);
             else
-                same_bytes[k] = (first_faces && same_face_bytes(paths[k], *first_faces)) ||
-                                (first_ascii && same_ascii_pose(paths[k], *first_ascii));
+                same_bytes[k] =
+                    (first_faces && same_face_bytes(paths[k], *first_faces, stamps[k])) ||
+                    (first_ascii && same_ascii_pose(paths[k], *first_ascii, stamps[k]));
         } catch (...) {
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }
@@ -758,7 +810,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     // The poses whose bytes differ from pose 0's, one file per thread: read whole and compared.
     std::vector<size_t> whole;
     for (size_t k = 1; k < p; ++k)
-        if (!same_bytes[k]) whole.push_back(k);
+        if (!same_bytes[k]) whole.push_back(k), stamps[k].reset();
     std::vector<char> has_colors(p, first_colors);
     std::vector<std::exception_ptr> errors(p);
     pool.run(whole.size(), [&](size_t i) {
@@ -810,7 +862,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     set.streamed_colors_blend = colors_blend;
     set.source = std::make_shared<FileKeySource>(paths, std::move(first), m, set.split_sources,
                                                  set.streamed_colors_blend, std::move(decoder),
-                                                 std::move(text_decoder));
+                                                 std::move(text_decoder), std::move(stamps));
     return set;
 }
 

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <random>
+#include <thread>
 
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -16,6 +19,8 @@
 
 namespace kb::test {
 namespace {
+
+namespace fs = std::filesystem;
 
 void expect_same_keyframes(const std::vector<std::string>& paths) {
     ThreadPool pool(2);
@@ -313,6 +318,64 @@ TEST(PoseStream, ATextKeyframeRewrittenAfterTheLoadIsReadAsItsReaderReadsIt) {
     std::vector<std::string> w3;
     PoseSet held = load_poses(paths, pool, w3);
     EXPECT_EQ(0, std::memcmp(p.data(), held.positions[3].data(), p.size() * 4));
+}
+
+// Poses untouched for a while before the load are read later without their faces compared
+// again when their file's stamp (inode, size, modification and change times) is as it was
+// at the check; a pose rewritten since, even with its modification time put back, has a new
+// change time, so its faces are compared and it is the error.
+TEST(PoseStream, ASettledPoseRewrittenAfterTheLoadIsStillCaught) {
+    const std::string dir = scratch_dir("stream_settled");
+    std::vector<std::string> binary = figure_files(dir, 4, false), text;
+    for (size_t k = 0; k < binary.size(); ++k) {
+        text.push_back(dir + "/t" + std::to_string(k) + ".ply");
+        std::string body;
+        for (int i = 0; i < 60; ++i)
+            body += std::to_string(0.01 * i + 0.1 * double(k)) + " 0.5 " + std::to_string(i / 10) +
+                    "\n";
+        for (int i = 0; i + 11 < 60; i += 2)
+            body += "4 " + std::to_string(i) + " " + std::to_string(i + 1) + " " +
+                    std::to_string(i + 11) + " " + std::to_string(i + 10) + "\n";
+        write_file(text.back(),
+                   "ply\nformat ascii 1.0\nelement vertex 60\nproperty float x\n"
+                   "property float y\nproperty float z\nelement face 25\n"
+                   "property list uchar int vertex_indices\nend_header\n" +
+                       body);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2100));  // settled
+    ThreadPool pool(2);
+    for (const std::vector<std::string>* paths : {&binary, &text}) {
+        std::vector<std::string> w;
+        PoseSet held = load_poses(*paths, pool, w);
+        PoseSet streamed = load_poses_streamed(*paths, pool, w);
+        ASSERT_EQ(streamed.streamed_checked_whole, 0u);
+        std::vector<float> p(streamed.position_floats()), c(streamed.color_floats());
+        for (size_t k = 0; k < paths->size(); ++k) {
+            read_keyframe(streamed, k, p, c);
+            EXPECT_EQ(0, std::memcmp(p.data(), held.positions[k].data(), p.size() * 4)) << k;
+        }
+        // Pose 2's first face turned around, same length, its modification time put back.
+        const std::string& path = (*paths)[2];
+        const auto mtime = fs::last_write_time(path);
+        std::string bytes = read_file(path);
+        // Binary: the low bytes of its first two uint indices (x y z nx ny nz records before
+        // them); text: "4 0 1 11 10" becomes "4 1 0 11 10".
+        const bool is_binary = paths == &binary;
+        const size_t face = is_binary
+                                ? bytes.find("end_header\n") + 11 + 24 * held.vertex_count() + 1
+                                : bytes.find("\n4 0 1 11 10\n") + 3;
+        std::swap(bytes[face], bytes[face + (is_binary ? 4 : 2)]);
+        write_file(path, bytes);
+        fs::last_write_time(path, mtime);
+        try {
+            read_keyframe(streamed, 2, p, c);
+            ADD_FAILURE() << path << ": no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(path + ": face 0", 0), 0u) << e.what();
+        }
+        read_keyframe(streamed, 3, p, c);
+        EXPECT_EQ(0, std::memcmp(p.data(), held.positions[3].data(), p.size() * 4));
+    }
 }
 
 // Texture coordinates are compared chunk by chunk as the vertex records are read (4 MiB at
