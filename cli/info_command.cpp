@@ -24,13 +24,15 @@ int run_info(const InfoSettings& s) {
     std::string mismatch;
     for (size_t i = 0; i < paths.size(); ++i) {
         Mesh mesh = read_mesh(paths[i]);
+        for (const std::string& w : mesh.warnings) print_warning(false, w);
         Bounds b = mesh_bounds(mesh.positions.data(), mesh.vertex_count());
         poses.push_back(
             {{"path", paths[i]},
              {"vertices", mesh.vertex_count()},
              {"faces", mesh.face_count()},
              {"colors", mesh.has_colors()},
-             {"bounds", {{b.min[0], b.min[1], b.min[2]}, {b.max[0], b.max[1], b.max[2]}}}});
+             {"bounds", {{b.min[0], b.min[1], b.min[2]}, {b.max[0], b.max[1], b.max[2]}}},
+             {"warnings", mesh.warnings}});
         if (!s.json)
             std::printf("%s: %zu vertices, %zu faces, %s, bounds [%g %g %g] .. [%g %g %g]\n",
                         paths[i].c_str(), mesh.vertex_count(), mesh.face_count(),

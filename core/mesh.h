@@ -40,6 +40,10 @@ struct Mesh {
     // face_offsets[f+1]). face_offsets has face_count()+1 entries (or is empty: no faces).
     std::vector<uint32_t> face_offsets;
     std::vector<uint32_t> face_indices;
+    // What the reader read past and the user should hear of (a header line taken as a
+    // comment, a material library it could not read), each naming the file: the commands
+    // print them as warnings (not with -q) and list them in --json "warnings".
+    std::vector<std::string> warnings;
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }

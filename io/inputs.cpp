@@ -305,6 +305,7 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
             if (start + i == 0 && meshes[i].vertex_count() == 0)
                 throw InputError(paths[0] + ": no vertices (nothing to bake)");
             resolve_textures(meshes[i], paths[start + i], start + i == 0);
+            for (std::string& w : meshes[i].warnings) warnings.push_back(std::move(w));
             std::string w = add_pose(set, std::move(meshes[i]), paths[start + i]);
             meshes[i] = Mesh();
             if (start + i == 0) {  // one block for every pose's positions (and colours)

@@ -184,13 +184,13 @@ bool number_of(std::string_view text, double& v) {
 // Material each, in the order of `names`. A missing MTL or material is a warning (printed) and
 // that material without colour or texture; a map_Kd with options (-s, -o, -bm, ...) is an
 // InputError: keybake does not transform UVs.
-std::vector<Material> read_mtl(const std::string& path, const std::vector<std::string>& names) {
+std::vector<Material> read_mtl(const std::string& path, const std::vector<std::string>& names,
+                               std::vector<std::string>& warnings) {
     std::vector<Material> out;
     for (const std::string& n : names) out.push_back({n, {}, {}});
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
-        std::fprintf(stderr, "Warning: %s: the material library cannot be read: no material\n",
-                     path.c_str());
+        warnings.push_back(path + ": the material library cannot be read: no material");
         return out;
     }
     FileBytes b = load_file(path);
@@ -243,8 +243,7 @@ std::vector<Material> read_mtl(const std::string& path, const std::vector<std::s
     }
     for (size_t i = 0; i < names.size(); ++i) {
         if (!found[i]) {
-            std::fprintf(stderr, "Warning: %s: no material \"%s\": no material\n", path.c_str(),
-                         names[i].c_str());
+            warnings.push_back(path + ": no material \"" + names[i] + "\": no material");
             continue;
         }
         out[i].base_color.assign(kd[i].begin(), kd[i].end());
@@ -326,7 +325,7 @@ void read_obj_appearance(const FileBytes& b, const std::string& path, Mesh& m) {
     if (mtllib.empty() || names.empty()) return;
     std::filesystem::path lib(mtllib);
     if (lib.is_relative()) lib = std::filesystem::path(path).parent_path() / lib;
-    std::vector<Material> materials = read_mtl(lib.lexically_normal().string(), names);
+    std::vector<Material> materials = read_mtl(lib.lexically_normal().string(), names, m.warnings);
     // Faces before the first usemtl: a material of no colour or texture, after the named ones.
     bool unnamed = false;
     for (uint32_t& f : face_materials)

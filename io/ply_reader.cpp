@@ -68,6 +68,7 @@ struct Header {
     bool colors = false;
     bool uvs = false;
     std::vector<std::string> textures;  // comment TextureFile NAME, in order (texnumber)
+    std::vector<std::string> warnings;  // for Mesh::warnings, once the header is known good
     bool corner_uvs = false;            // a face texcoord list (MeshLab)
     size_t body = 0;                    // byte offset of the first body byte
     size_t body_line = 1;               // line number of that byte (ascii)
@@ -197,7 +198,6 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
     if (size == 0) throw InputError(name + ": empty file (not a PLY file)");
     Header h;
     bool have_format = false, ended = false;
-    std::vector<std::string> warnings;  // printed once the header is known to be good
     size_t pos = 0, line = 0;
     while (pos < size && !ended) {
         ++line;
@@ -283,8 +283,8 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
             ended = true;
         } else if (h.elements.empty() && line > 2) {
             // Blender 2.4x wrote its "Created by ..." line without the comment keyword.
-            warnings.push_back("Warning: " + name + ": header line " + str(line) + ": " +
-                               quoted(text) + " is not a PLY keyword, read as a comment");
+            h.warnings.push_back(name + ": header line " + str(line) + ": " + quoted(text) +
+                                 " is not a PLY keyword, read as a comment");
         } else {
             fail(line, "unknown header line " + quoted(text));
         }
@@ -310,7 +310,6 @@ Header parse_header(const char* data, size_t size, const std::string& name) {
                               "has only " + str(body_bytes) + " bytes after the header");
         room -= el.count * rec;
     }
-    for (const std::string& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
     return h;
 }
 
@@ -720,6 +719,7 @@ void read_body(const Header& h, Src& src, Mesh& m) {
 Mesh parse_ply(const char* data, size_t size, const std::string& name) {
     Header h = parse_header(data, size, name);
     Mesh m;
+    m.warnings = std::move(h.warnings);
     uint64_t vcount = h.vertex >= 0 ? h.elements[size_t(h.vertex)].count : 0;
     uint64_t fcount = h.face >= 0 ? h.elements[size_t(h.face)].count : 0;
     m.positions.resize(size_t(3 * vcount));

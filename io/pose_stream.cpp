@@ -813,6 +813,10 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
         if (!same_bytes[k]) whole.push_back(k), stamps[k].reset();
     std::vector<char> has_colors(p, first_colors);
     std::vector<std::exception_ptr> errors(p);
+    // What the reader said of each pose read whole; a pose checked by its bytes has pose 0's
+    // header, whose warnings stand for it.
+    std::vector<std::vector<std::string>> read_warnings(p);
+    read_warnings[0] = std::move(mesh.warnings);
     pool.run(whole.size(), [&](size_t i) {
         const size_t k = whole[i];
         try {
@@ -820,6 +824,7 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
             resolve_textures(other, paths[k], false);
             check_same_topology(mesh, m, paths[0], other, paths[k]);
             has_colors[k] = other.has_colors();
+            read_warnings[k] = std::move(other.warnings);
         } catch (...) {
             errors[k] = std::current_exception();
         }
@@ -827,9 +832,12 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
 
-    // Colours blend when every pose has them; the warnings load_poses gives otherwise.
+    // The readers' warnings pose by pose, and the ones load_poses gives when colours do not
+    // blend (they blend when every pose has them).
     bool all_colors = first_colors;
+    for (std::string& w : read_warnings[0]) warnings.push_back(std::move(w));
     for (size_t k = 1; k < p; ++k) {
+        for (std::string& w : read_warnings[k]) warnings.push_back(std::move(w));
         if (all_colors && !has_colors[k]) {
             all_colors = false;
             warnings.push_back(paths[k] + ": no vertex colours; using " + paths[0] +

@@ -185,3 +185,45 @@ TEST(BakeCli, PeakMemoryDoesNotGrowWithFrameCount) {
 
 }  // namespace
 }  // namespace kb
+
+namespace kb {
+namespace {
+
+// What a reader reads past (here Blender 2.4x's "Created by" header line, taken as a
+// comment) is a warning of the command that read it: printed unless -q, listed in --json
+// "warnings" (bake: pose 0's, which stand for the poses with its header; info: each pose's),
+// never printed behind -q's back.
+TEST(BakeCli, ReaderWarningsFollowQuietAndJson) {
+    const std::string dir = test::scratch_dir("cli_reader_warnings");
+    for (int k = 0; k < 3; ++k)
+        test::write_file(dir + "/p" + std::to_string(k) + ".ply",
+                         "ply\nformat ascii 1.0\nCreated by Blender 2.49\nelement vertex 4\n"
+                         "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+                         "property list uchar int vertex_indices\nend_header\n0 0 " +
+                             std::to_string(k) + "\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+    const std::string warning = dir + "/p0.ply: header line 3: \"Created by Blender 2.49\" is " +
+                                "not a PLY keyword, read as a comment";
+    test::RunResult r = run_keybake({"bake", dir, "-o", dir + "/q/f_%02d.ply", "-q"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    r = run_keybake({"bake", dir, "-o", dir + "/v/f_%02d.ply"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("Warning: " + warning + "\n"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("p1.ply: header line"), std::string::npos) << r.err;
+    r = run_keybake({"bake", dir, "-o", dir + "/j/f_%02d.ply", "--json", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["warnings"], nlohmann::json::array({warning}));
+    r = run_keybake({"info", dir, "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json info = nlohmann::json::parse(r.out);
+    for (int k = 0; k < 3; ++k) {
+        const std::string name = "/p" + std::to_string(k) + ".ply";
+        ASSERT_EQ(info["poses"][k]["warnings"].size(), 1u);
+        EXPECT_NE(info["poses"][k]["warnings"][0].get<std::string>().find(name + ": header line 3"),
+                  std::string::npos);
+        EXPECT_NE(r.err.find("Warning: " + dir + name), std::string::npos) << r.err;
+    }
+}
+
+}  // namespace
+}  // namespace kb
