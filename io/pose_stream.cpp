@@ -50,6 +50,9 @@ struct FileStamp {
                    2000000000LL;
         };
         if (!older(st.st_mtim) || !older(st.st_ctim)) return std::nullopt;
+        return of(st);
+    }
+    static FileStamp of(const struct stat& st) {
         return FileStamp{st.st_dev, st.st_ino, st.st_size, st.st_mtim, st.st_ctim};
     }
     bool operator==(const FileStamp& o) const {
@@ -77,6 +80,13 @@ struct Fd {
     // True when the file has a settled stamp, and it is `checked`.
     bool unchanged_since(const std::optional<FileStamp>& checked) const {
         return checked && stamp && *stamp == *checked;
+    }
+    // The settled stamp taken at open when the file still has it (nothing wrote to it while
+    // it was read), else nothing: what a check that read it records.
+    std::optional<FileStamp> stamp_if_unchanged() const {
+        struct stat st;
+        if (!stamp || ::fstat(fd, &st) != 0 || !(FileStamp::of(st) == *stamp)) return std::nullopt;
+        return stamp;
     }
     ~Fd() {
         if (fd >= 0) ::close(fd);
@@ -315,21 +325,23 @@ std::optional<FaceBytes> face_bytes(const std::string& path) {
 bool same_face_bytes(const std::string& path, const FaceBytes& first,
                      std::optional<FileStamp>& stamp) {
     Fd file(path);
-    stamp = file.stamp;
     std::optional<PlyLayout> layout = binary_ply_layout(file);
     if (!layout || layout->header != first.layout.header || layout->size != first.layout.size ||
         layout->faces_at != first.layout.faces_at)
         return false;
     if (!same_bytes_at(file.fd, layout->faces_at, first.bytes.get(), first.size)) return false;
     size_t at = 0;  // compared chunk by chunk, as they are read
-    return uv_chunks(file.fd, *layout,
-                     [&](const char* uvs, size_t n) {
-                         const bool same = n <= first.uvs.size() - at &&
-                                           std::memcmp(uvs, first.uvs.data() + at, n) == 0;
-                         at += n;
-                         return same;
-                     }) &&
-           at == first.uvs.size();
+    if (!uv_chunks(file.fd, *layout,
+                   [&](const char* uvs, size_t n) {
+                       const bool same = n <= first.uvs.size() - at &&
+                                         std::memcmp(uvs, first.uvs.data() + at, n) == 0;
+                       at += n;
+                       return same;
+                   }) ||
+        at != first.uvs.size())
+        return false;
+    stamp = file.stamp_if_unchanged();
+    return true;
 }
 
 // The layout of the text pose `file` read from `path`, by the reader its extension picks.
@@ -456,7 +468,6 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
                      std::optional<FileStamp>& stamp) {
     if (lower_extension(path) != first.extension) return false;
     Fd file(path);
-    stamp = file.stamp;
     if (!file.size) return false;
     const uint64_t size = *file.size;
     UvText uv = UvText::compare(first.uvs);
@@ -469,9 +480,12 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
     // The tail's start the walk read already, then the rest a chunk at a time.
     const std::string_view& read = walked->read;
     const size_t have = std::min(read.size(), first.tail.size());
-    return std::memcmp(read.data(), first.tail.data(), have) == 0 &&
-           same_bytes_at(file.fd, walked->tail + have, first.tail.data() + have,
-                         first.tail.size() - have);
+    if (std::memcmp(read.data(), first.tail.data(), have) != 0 ||
+        !same_bytes_at(file.fd, walked->tail + have, first.tail.data() + have,
+                       first.tail.size() - have))
+        return false;
+    stamp = file.stamp_if_unchanged();
+    return true;
 }
 
 // How to take positions (and colours) straight out of the vertex lines of a text pose laid
@@ -524,9 +538,20 @@ struct TextDecoder {
             if (lines.color[c] >= 0) role[lines.color[c]] = 3 + c;
         float* to = positions;
         float* color = rgba;
+        // A file as it was checked has its lines read through x y z (and the colours) only;
+        // any other (written to since, or never stamped) has every line checked again first,
+        // as the check did, so that it is what its reader would take.
+        const bool as_checked = file.unchanged_since(checked);
+        UvText uv = UvText::ignore();
         std::optional<Walked> walked = walk_vertex_lines(
             file.fd, size, lines,
             [&](const char* from, const char* end, uint64_t want, uint64_t& taken) -> const char* {
+                if (!as_checked) {
+                    uint64_t n = 0;
+                    const char* stop = take_vertex_lines(from, end, want, lines, uv, n);
+                    if (!stop) return nullptr;
+                    end = stop, want = n;
+                }
                 scan::Cursor c{from, end};
                 for (taken = 0; taken < want && !c.at_end(); ++taken) {
                     if (colors) color[3] = 1.0f;  // no alpha: opaque
@@ -556,7 +581,7 @@ struct TextDecoder {
             size_t(to - positions) != 3 * lines.vertex_count)
             return false;
         // The faces on, pose 0's still, unless the file is as it was checked.
-        if (file.unchanged_since(checked)) return true;
+        if (as_checked) return true;
         const size_t have = std::min(walked->read.size(), tail.size());
         return std::memcmp(walked->read.data(), tail.data(), have) == 0 &&
                same_bytes_at(file.fd, walked->tail + have, tail.data() + have, tail.size() - have);
@@ -736,6 +761,17 @@ private:
             if (first_) return;
             Mesh mesh = read_mesh(paths_[0]);
             resolve_textures(mesh, paths_[0], false);
+            // Pose 0's file must still be the one loaded (a whole sequence re-exported with
+            // other faces would otherwise compare equal to itself): its decoder, which holds
+            // the faces as loaded, says so.
+            const size_t m = vertices_;
+            std::vector<float> p(3 * m), c(blend_colors_ ? 4 * m : 0);
+            float* colors = blend_colors_ ? c.data() : nullptr;
+            const bool same = decoder_ ? decoder_->read(paths_[0], p.data(), colors, {})
+                                       : text_decoder_->read(paths_[0], p.data(), colors, {});
+            if (!same)
+                throw InputError(paths_[0] + ": changed since the bake began (not the file " +
+                                 "its faces were loaded from); bake again");
             first_ = topology_of(mesh);
         });
         return *first_;

@@ -237,10 +237,10 @@ TEST(PoseStream, TextColoursAreReadAsTheReaderReadsThem) {
     }
 }
 
-// A text keyframe rewritten after the load: its x y z are read from its lines when they
-// are numbers its reader takes (new values are the file's values, as read_mesh reads them),
-// and it goes to its reader, whose error names it, when they are not or its lines or tail
-// are not pose 0's any more.
+// A text keyframe rewritten after the load (so not as it was checked) has every line
+// checked again as it is read: new values are the file's values, as read_mesh reads them,
+// and it goes to its reader, whose error names it, when a value is not one the reader
+// takes, anywhere on a line, or its lines or tail are not pose 0's any more.
 TEST(PoseStream, ATextKeyframeRewrittenAfterTheLoadIsReadAsItsReaderReadsIt) {
     const std::string dir = scratch_dir("stream_text_rewritten");
     const int n = 300;
@@ -300,6 +300,13 @@ TEST(PoseStream, ATextKeyframeRewrittenAfterTheLoadIsReadAsItsReaderReadsIt) {
     expect_error("y not finite", "finite");
     write(paths[2], 2, "0.52 0.4\n", 52);
     expect_error("z missing", "the line ends");
+    // Past x y z too: the file changed since the check, so its lines are checked again.
+    write(paths[2], 2, "0.52 0.4 0.052 0.466667\n", 52);
+    expect_error("t missing", "the line ends");
+    write(paths[2], 2, "0.52 0.4 0.052 nan 0.150000\n", 52);
+    expect_error("s not finite", "finite");
+    write(paths[2], 2, "0.52 0.4 0.052 0.466667 0.150000 7\n", 52);
+    expect_error("a value more", "after the last property");
     write(paths[2], 2);  // a face turned around: the tail as long as before
     {
         std::string text = read_file(paths[2]);
@@ -375,6 +382,35 @@ TEST(PoseStream, ASettledPoseRewrittenAfterTheLoadIsStillCaught) {
         }
         read_keyframe(streamed, 3, p, c);
         EXPECT_EQ(0, std::memcmp(p.data(), held.positions[3].data(), p.size() * 4));
+    }
+}
+
+// A whole sequence re-exported with other faces during a bake, pose 0 included: the
+// keyframe read next is not pose 0's as loaded, and pose 0's file is not the one loaded
+// either, which is the error (it would otherwise compare equal to the new keyframe).
+TEST(PoseStream, ASequenceRewrittenDuringABakeIsCaught) {
+    const std::string dir = scratch_dir("stream_all_rewritten");
+    std::vector<std::string> paths = figure_files(dir, 4, true);
+    ThreadPool pool(2);
+    std::vector<std::string> w;
+    PoseSet held = load_poses(paths, pool, w);
+    PoseSet streamed = load_poses_streamed(paths, pool, w);
+    for (size_t k = 0; k < paths.size(); ++k) {
+        Mesh turned;
+        turned.positions.assign(held.positions[k].begin(), held.positions[k].end());
+        turned.colors.assign(held.colors[k].begin(), held.colors[k].end());
+        turned.face_offsets = held.face_offsets;
+        turned.face_indices = held.face_indices;
+        std::reverse(turned.face_indices.begin(), turned.face_indices.begin() + 3);
+        write_blender_ply(paths[k], turned);
+    }
+    std::vector<float> p(streamed.position_floats()), c(streamed.color_floats());
+    try {
+        read_keyframe(streamed, 2, p, c);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_EQ(m.rfind(paths[0] + ": changed since the bake began", 0), 0u) << m;
     }
 }
 
