@@ -35,7 +35,9 @@ namespace {
 // changes its modification and change times, a replacement its inode. Two equal stamps of a
 // file taken at different times mean the same bytes, unless it was written within a
 // timestamp's granularity of the first (its times would not move): only a stamp of a file
-// untouched for 2 s before it was taken is kept (`settled`), like git's racy entries.
+// untouched for 2 s before it was taken is kept (`settled`), like git's racy entries. (The
+// file's times come from its file system's clock: on a network file system whose clock runs
+// 2 s or more behind this machine's, a fresh file can look settled.)
 struct FileStamp {
     dev_t dev = 0;
     ino_t ino = 0;
