@@ -421,6 +421,15 @@ struct Walked {
     uint64_t tail = 0;
     std::string_view read;
 };
+// True when the file open at `fd` (`size` bytes) holds `tail` from the walk's tail on: its
+// first bytes from the walk's buffer, the rest read.
+bool same_tail(int fd, uint64_t size, const Walked& walked, const std::string& tail) {
+    if (size - walked.tail != tail.size()) return false;
+    const size_t have = std::min(walked.read.size(), tail.size());
+    return std::memcmp(walked.read.data(), tail.data(), have) == 0 &&
+           same_bytes_at(fd, walked.tail + have, tail.data() + have, tail.size() - have);
+}
+
 template <class Step>
 std::optional<Walked> walk_vertex_lines(int fd, uint64_t size, const VertexLines& lines,
                                         Step&& step) {
@@ -478,14 +487,7 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
                           [&](const char* from, const char* end, uint64_t want, uint64_t& taken) {
                               return take_vertex_lines(from, end, want, first.lines, uv, taken);
                           });
-    if (!walked || !uv.complete() || size - walked->tail != first.tail.size()) return false;
-    // The tail's start the walk read already, then the rest a chunk at a time.
-    const std::string_view& read = walked->read;
-    const size_t have = std::min(read.size(), first.tail.size());
-    if (std::memcmp(read.data(), first.tail.data(), have) != 0 ||
-        !same_bytes_at(file.fd, walked->tail + have, first.tail.data() + have,
-                       first.tail.size() - have))
-        return false;
+    if (!walked || !uv.complete() || !same_tail(file.fd, size, *walked, first.tail)) return false;
     stamp = file.stamp_if_unchanged();
     return true;
 }
@@ -495,7 +497,8 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
 // exactly what its reader gives: each token through the last of x, y, z (and the colours)
 // read by the reader's own number parsers, coordinates rounded to float, colours as the
 // reader scales them (integers / their type's maximum, clamped to [0, 1]). The rest of the
-// line was checked with the file before the first frame, and nothing from it is used. Unset
+// line is passed over when the file is as it was checked (its stamp; nothing from it is
+// used), else checked again as the check did, and the faces compared again. Unset
 // when pose 0 is not such a file, or x, y or z is not a float or double property (then
 // every keyframe is read by read_mesh).
 struct TextDecoder {
@@ -583,10 +586,7 @@ struct TextDecoder {
             size_t(to - positions) != 3 * lines.vertex_count)
             return false;
         // The faces on, pose 0's still, unless the file is as it was checked.
-        if (as_checked) return true;
-        const size_t have = std::min(walked->read.size(), tail.size());
-        return std::memcmp(walked->read.data(), tail.data(), have) == 0 &&
-               same_bytes_at(file.fd, walked->tail + have, tail.data() + have, tail.size() - have);
+        return as_checked || same_tail(file.fd, size, *walked, tail);
     }
 };
 

@@ -58,6 +58,28 @@ std::string load_error(Load load, const std::vector<std::string>& paths, ThreadP
     return "no error";
 }
 
+// The message of the InputError read_keyframe(set, k) throws, or "no error".
+std::string keyframe_error(const PoseSet& set, size_t k) {
+    std::vector<float> p(set.position_floats()), c(set.color_floats());
+    try {
+        read_keyframe(set, k, p, c);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+// Keyframe k of `held` (positions, colours, faces) with its first face turned around.
+Mesh with_first_face_turned(const PoseSet& held, size_t k) {
+    Mesh m;
+    m.positions.assign(held.positions[k].begin(), held.positions[k].end());
+    if (held.blends_colors()) m.colors.assign(held.colors[k].begin(), held.colors[k].end());
+    m.face_offsets = held.face_offsets;
+    m.face_indices = held.face_indices;
+    std::reverse(m.face_indices.begin(), m.face_indices.begin() + 3);
+    return m;
+}
+
 std::vector<std::string> figure_files(const std::string& dir, int keys, bool colors) {
     FigureOptions o;
     o.keyframes = keys;
@@ -172,30 +194,16 @@ TEST(PoseStream, AKeyframeRewrittenAfterTheLoadIsComparedWithPoseZeroAgain) {
     std::vector<float> p(streamed.position_floats()), c(streamed.color_floats());
     read_keyframe(streamed, 3, p, c);
     EXPECT_EQ(0, std::memcmp(p.data(), held.positions[3].data(), p.size() * 4));
-    try {
-        read_keyframe(streamed, 2, p, c);
-        ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-        const std::string m = e.what();
-        EXPECT_EQ(m.rfind(paths[2] + ": ", 0), 0u) << m;
-        EXPECT_NE(m.find("from " + paths[0]), std::string::npos) << m;
-    }
+    const std::string m = keyframe_error(streamed, 2);
+    EXPECT_EQ(m.rfind(paths[2] + ": ", 0), 0u) << m;
+    EXPECT_NE(m.find("from " + paths[0]), std::string::npos) << m;
     read_keyframe(streamed, 4, p, c);  // untouched: its vertex records, as before
     EXPECT_EQ(0, std::memcmp(p.data(), held.positions[4].data(), p.size() * 4));
     // Keyframe 1 rewritten by the same exporter (header and size as before) with a face
     // turned around: its faces are compared again as it is read, and it is the error.
-    Mesh turned = same;
-    turned.positions.assign(held.positions[1].begin(), held.positions[1].end());
-    turned.colors.assign(held.colors[1].begin(), held.colors[1].end());
-    std::reverse(turned.face_indices.begin(), turned.face_indices.begin() + 3);
-    write_blender_ply(paths[1], turned);
-    try {
-        read_keyframe(streamed, 1, p, c);
-        ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-        const std::string m = e.what();
-        EXPECT_EQ(m.rfind(paths[1] + ": face 0", 0), 0u) << m;
-    }
+    write_blender_ply(paths[1], with_first_face_turned(held, 1));
+    const std::string turned = keyframe_error(streamed, 1);
+    EXPECT_EQ(turned.rfind(paths[1] + ": face 0", 0), 0u) << turned;
 }
 
 // Colours read from text keyframes as the reader reads them: each colour's first property
@@ -281,14 +289,9 @@ TEST(PoseStream, ATextKeyframeRewrittenAfterTheLoadIsReadAsItsReaderReadsIt) {
         EXPECT_EQ(0, std::memcmp(p.data(), held.positions[1].data(), p.size() * 4)) << what;
     };
     auto expect_error = [&](const std::string& what, const std::string& error) {
-        try {
-            read_keyframe(streamed, 2, p, c);
-            ADD_FAILURE() << what << ": no error";
-        } catch (const InputError& e) {
-            const std::string m = e.what();
-            EXPECT_EQ(m.rfind(paths[2] + ": ", 0), 0u) << what << ": " << m;
-            EXPECT_NE(m.find(error), std::string::npos) << what << ": " << m;
-        }
+        const std::string m = keyframe_error(streamed, 2);
+        EXPECT_EQ(m.rfind(paths[2] + ": ", 0), 0u) << what << ": " << m;
+        EXPECT_NE(m.find(error), std::string::npos) << what << ": " << m;
     };
     write(paths[2], 7);  // other positions, every line as long as before or not
     expect_read_as_loaded("new positions");
@@ -374,12 +377,8 @@ TEST(PoseStream, ASettledPoseRewrittenAfterTheLoadIsStillCaught) {
         std::swap(bytes[face], bytes[face + (is_binary ? 4 : 2)]);
         write_file(path, bytes);
         fs::last_write_time(path, mtime);
-        try {
-            read_keyframe(streamed, 2, p, c);
-            ADD_FAILURE() << path << ": no error";
-        } catch (const InputError& e) {
-            EXPECT_EQ(std::string(e.what()).rfind(path + ": face 0", 0), 0u) << e.what();
-        }
+        const std::string m = keyframe_error(streamed, 2);
+        EXPECT_EQ(m.rfind(path + ": face 0", 0), 0u) << m;
         read_keyframe(streamed, 3, p, c);
         EXPECT_EQ(0, std::memcmp(p.data(), held.positions[3].data(), p.size() * 4));
     }
@@ -395,23 +394,10 @@ TEST(PoseStream, ASequenceRewrittenDuringABakeIsCaught) {
     std::vector<std::string> w;
     PoseSet held = load_poses(paths, pool, w);
     PoseSet streamed = load_poses_streamed(paths, pool, w);
-    for (size_t k = 0; k < paths.size(); ++k) {
-        Mesh turned;
-        turned.positions.assign(held.positions[k].begin(), held.positions[k].end());
-        turned.colors.assign(held.colors[k].begin(), held.colors[k].end());
-        turned.face_offsets = held.face_offsets;
-        turned.face_indices = held.face_indices;
-        std::reverse(turned.face_indices.begin(), turned.face_indices.begin() + 3);
-        write_blender_ply(paths[k], turned);
-    }
-    std::vector<float> p(streamed.position_floats()), c(streamed.color_floats());
-    try {
-        read_keyframe(streamed, 2, p, c);
-        ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-        const std::string m = e.what();
-        EXPECT_EQ(m.rfind(paths[0] + ": changed since the bake began", 0), 0u) << m;
-    }
+    for (size_t k = 0; k < paths.size(); ++k)
+        write_blender_ply(paths[k], with_first_face_turned(held, k));
+    const std::string m = keyframe_error(streamed, 2);
+    EXPECT_EQ(m.rfind(paths[0] + ": changed since the bake began", 0), 0u) << m;
 }
 
 // Texture coordinates are compared chunk by chunk as the vertex records are read (4 MiB at
