@@ -269,6 +269,56 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
             EXPECT_TRUE(read_file(dirs[2] + "/" + f) == want) << "STOFF " << frames << " " << f;
         }
     }
+    // glTF, which reads every keyframe as it writes its morph target: the same buffers from
+    // all three, and in either text form a late pose with two corners of a face swapped, or
+    // cut short, is exit 2 naming it, with nothing written (no temporary left either).
+    std::vector<std::string> glbs;
+    for (const std::string& in : {binary, ply, off}) {
+        const std::string to = out + "/" + fs::path(in).filename().string() + ".glb";
+        RunResult r = run_keybake({"bake", in, "-o", to, "-q"});
+        EXPECT_EQ(r.code, 0) << r.err;
+        glbs.push_back(read_file(to));
+    }
+    // The buffers (the JSON names the mesh after the file).
+    auto buffers = [](const std::string& glb) {
+        uint32_t json = 0;
+        if (glb.size() >= 20) std::memcpy(&json, glb.data() + 12, 4);
+        return glb.size() >= 20 + size_t(json) ? glb.substr(20 + json) : std::string();
+    };
+    ASSERT_GT(buffers(glbs[0]).size(), 1000u);
+    EXPECT_TRUE(buffers(glbs[1]) == buffers(glbs[0])) << "ASCII PLY";
+    EXPECT_TRUE(buffers(glbs[2]) == buffers(glbs[0])) << "STOFF";
+    for (const std::string& in : {ply, off}) {
+        const std::string pose = in + (in == ply ? "/p_009.ply" : "/p_009.off");
+        const std::string text = read_file(pose);
+        const std::string spaced = text.substr(0, text.size() - 1) + " \n";  // a blank added
+        std::string face = text;
+        const size_t last = face.rfind('\n', face.size() - 2) + 1;  // the last face's line
+        const size_t first_index = face.find(' ', last) + 1, second = face.find(' ', first_index);
+        face = face.substr(0, first_index) +
+               face.substr(second + 1, face.find(' ', second + 1) - second - 1) + " " +
+               face.substr(first_index, second - first_index) +
+               face.substr(face.find(' ', second + 1));
+        const std::string cut = text.substr(0, text.find('\n', text.size() / 3));
+        const std::pair<std::string, const char*> cases[] = {{face, "face"}, {cut, "line"}};
+        for (const auto& [bad, said] : cases) {
+            write_file(pose, bad);
+            const std::string to = out + "/bad.glb";
+            RunResult r = run_keybake({"bake", in, "-o", to});
+            EXPECT_EQ(r.code, 2) << pose << ": " << r.err;
+            EXPECT_NE(r.err.find(pose + ": "), std::string::npos) << r.err;
+            EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
+            EXPECT_FALSE(fs::exists(to));
+        }
+        write_file(pose, spaced);  // the same faces, written otherwise: read whole, and bakes
+        RunResult r = run_keybake({"bake", in, "-o", out + "/blank.glb", "-q"});
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_TRUE(buffers(read_file(out + "/blank.glb")) == buffers(glbs[0])) << pose;
+        write_file(pose, text);
+    }
+    for (const auto& entry : fs::directory_iterator(out))  // no temporary left behind
+        EXPECT_EQ(entry.path().filename().string().find("kbtmp"), std::string::npos)
+            << entry.path();
 }
 
 // Texture coordinates are static like the faces: a late pose whose UVs differ (binary PLY,
