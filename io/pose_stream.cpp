@@ -585,8 +585,10 @@ struct TextDecoder {
         if (!walked || size - walked->tail != tail.size() ||
             size_t(to - positions) != 3 * lines.vertex_count)
             return false;
-        // The faces on, pose 0's still, unless the file is as it was checked.
-        return as_checked || same_tail(file.fd, size, *walked, tail);
+        // The faces on, pose 0's still, unless the file is as it was checked (and nothing
+        // wrote to it while it was read here: else read_mesh reads it again).
+        if (as_checked) return file.stamp_if_unchanged().has_value();
+        return same_tail(file.fd, size, *walked, tail);
     }
 };
 
@@ -682,9 +684,10 @@ struct VertexDecoder {
                 }
             }
         }
-        // The faces, pose 0's still, unless the file is as it was checked.
-        return file.unchanged_since(checked) ||
-               same_bytes_at(file.fd, layout.faces_at, faces.get(), faces_size);
+        // The faces, pose 0's still, unless the file is as it was checked (and nothing wrote
+        // to it while it was read here: else read_mesh reads it again).
+        if (file.unchanged_since(checked)) return file.stamp_if_unchanged().has_value();
+        return same_bytes_at(file.fd, layout.faces_at, faces.get(), faces_size);
     }
 };
 
