@@ -143,7 +143,7 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
         for (const auto& [frame, name] : existing)
             kept += frame >= range.first && frame < range.last;
 
-    std::unique_ptr<Backend> backend = make_backend(device, poses, pool);
+    std::unique_ptr<Backend> backend = make_backend(device, poses, pool, scheme);
     Progress progress(!s.quiet && isatty(2), "baking");
     BakeHooks hooks;
     hooks.cancel = run_hooks.cancel;

@@ -82,12 +82,14 @@ void add_scheme_option(CLI::App& cmd, std::string& scheme) {
     cmd.add_option("--scheme", scheme, "Interpolation: " + names)->capture_default_str();
 }
 
-std::unique_ptr<Backend> make_backend(DeviceChoice& device, const PoseSet& poses,
-                                      ThreadPool& pool) {
+std::unique_ptr<Backend> make_backend(DeviceChoice& device, const PoseSet& poses, ThreadPool& pool,
+                                      [[maybe_unused]] Scheme scheme) {
 #ifdef KEYBAKE_HAS_CUDA
     if (device.cuda) {
         CudaOptions options;
         options.block = device.cuda_block;
+        // The window's keyframes and the one it reads ahead.
+        options.window_keys = scheme_support(scheme, poses.keyframe_count()) + 1;
         try {
             return std::make_unique<CudaBackend>(poses, options);
         } catch (const UnavailableError& e) {  // no usable device, or CudaMemoryError

@@ -59,10 +59,12 @@ struct RenderFlags;
 nlohmann::json run_render(const RenderFlags& s, PoseSet* poses, const RunHooks& hooks);
 #endif
 
-// The backend for that choice, blending the pose set (which must outlive it). When the
-// poses do not fit in device memory: with auto, the CPU backend (device.cuda and .note
-// updated, a warning printed unless device.quiet); with cuda, UnavailableError.
-std::unique_ptr<Backend> make_backend(DeviceChoice& device, const PoseSet& poses, ThreadPool& pool);
+// The backend for that choice, blending the pose set (which must outlive it) by `scheme`
+// (how many keyframes a streamed set keeps on the device). When the poses do not fit in
+// device memory: with auto, the CPU backend (device.cuda and .note updated, a warning printed
+// unless device.quiet); with cuda, UnavailableError.
+std::unique_ptr<Backend> make_backend(DeviceChoice& device, const PoseSet& poses, ThreadPool& pool,
+                                      Scheme scheme);
 
 // SIGINT/SIGTERM set this (the one piece of process-wide state); long loops poll it and
 // unwind, so unfinished outputs are discarded by their owners.

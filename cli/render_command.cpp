@@ -112,7 +112,7 @@ nlohmann::json run_render(const RenderFlags& s, PoseSet* given_poses, const RunH
         kept += frame >= job.range.first && frame < job.range.last;
     if (kept) job.skip = [&](int64_t f) { return existing.count(f) > 0; };
 
-    std::unique_ptr<Backend> backend = make_backend(device, poses, pool);
+    std::unique_ptr<Backend> backend = make_backend(device, poses, pool, job.scheme);
     job.poses = &poses;
     job.timeline = &timeline;
     job.backend = backend.get();

@@ -43,10 +43,16 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
             positions[b].resize(3 * m);
             if (poses.blends_colors()) colors[b].resize(4 * m);
         }
-    // The backend may pin the buffers for the bake (released before they are freed).
+    // The backend may pin the buffers for the bake (released before they are freed; while
+    // unwinding from an error too, which is the one reported).
     struct FrameBuffersInUse {
         Backend& backend;
-        ~FrameBuffersInUse() { backend.use_frame_buffers({}); }
+        ~FrameBuffersInUse() {
+            try {
+                backend.use_frame_buffers({});
+            } catch (...) {
+            }
+        }
     };
     std::optional<FrameBuffersInUse> in_use;
     if (blend) {

@@ -274,9 +274,12 @@ CudaBackend::CudaBackend(const PoseSet& poses, const CudaOptions& options)
     d.args_bytes = p * (2 * sizeof(float*) + sizeof(float));
 
     // A streamed set holds a window of keyframes, at most kRingKeys for the local schemes
-    // (the global bezier holds them all, and the ring grows to them as they enter).
+    // (the global bezier holds them all, and the ring grows to them as they enter): what
+    // must fit is what the window will hold, so that a set that cannot is refused here, where
+    // --device auto falls back to the CPU, not during the bake.
     d.streamed = poses.streamed();
-    const size_t resident = d.streamed ? std::min(p, kRingKeys) : p;
+    const size_t window = options.window_keys ? options.window_keys : kRingKeys;
+    const size_t resident = d.streamed ? std::min(p, window) : p;
     size_t needed = resident * m * 3 * sizeof(float) + m * 3 * sizeof(float) + d.args_bytes;
     if (d.blend_colors) needed += resident * m * 4 * sizeof(float) + m * 4 * sizeof(float);
     size_t available = d.available_bytes();
@@ -382,14 +385,29 @@ void CudaBackend::key_entered(size_t k) {
         d.transfers.keyframe_bytes += floats * sizeof(float);
         d.transfers.keyframe_copies += 1;
     };
-    d.positions[k] = take(d.free_positions, 3 * m, "keyframe positions");
-    send(d.positions[k], d.window->positions(k), 3 * m);
-    if (d.blend_colors) {
-        d.colors[k] = take(d.free_colors, 4 * m, "keyframe colours");
-        send(d.colors[k], d.window->colors(k), 4 * m);
+    // The key is the ring's only once all of it is under way: a failure half way gives its
+    // buffers back (nothing copying into them any more) and leaves it not on the device.
+    float* positions = take(d.free_positions, 3 * m, "keyframe positions");
+    float* colors = nullptr;
+    cudaEvent_t uploaded = nullptr;
+    try {
+        send(positions, d.window->positions(k), 3 * m);
+        if (d.blend_colors) {
+            colors = take(d.free_colors, 4 * m, "keyframe colours");
+            send(colors, d.window->colors(k), 4 * m);
+        }
+        check(cudaEventCreateWithFlags(&uploaded, cudaEventDisableTiming), "cudaEventCreate");
+        check(cudaEventRecord(uploaded, d.copy_stream), "cudaEventRecord");
+    } catch (...) {
+        cudaStreamSynchronize(d.copy_stream);
+        if (uploaded) cudaEventDestroy(uploaded);
+        d.free_positions.push_back(positions);
+        if (colors) d.free_colors.push_back(colors);
+        throw;
     }
-    check(cudaEventCreateWithFlags(&d.uploaded[k], cudaEventDisableTiming), "cudaEventCreate");
-    check(cudaEventRecord(d.uploaded[k], d.copy_stream), "cudaEventRecord");
+    d.positions[k] = positions;
+    if (colors) d.colors[k] = colors;
+    d.uploaded[k] = uploaded;
     d.transfers.ring_peak = std::max<uint64_t>(d.transfers.ring_peak, ++d.on_device);
 }
 
@@ -398,9 +416,10 @@ void CudaBackend::key_left(size_t k) {
     if (!d.streamed || k >= d.positions.size() || !d.positions[k]) return;
     // blend() returns once its frame is back on the host, so no kernel reads the buffer now;
     // its upload has long finished, but the host array is about to be reused.
-    check(cudaEventSynchronize(d.uploaded[k]), "uploading a keyframe");
-    cudaEventDestroy(d.uploaded[k]);
-    d.uploaded[k] = nullptr;
+    if (d.uploaded[k]) {
+        check(cudaEventSynchronize(d.uploaded[k]), "uploading a keyframe");
+        cudaEventDestroy(std::exchange(d.uploaded[k], nullptr));
+    }
     --d.on_device;
     d.free_positions.push_back(std::exchange(d.positions[k], nullptr));
     if (d.blend_colors) d.free_colors.push_back(std::exchange(d.colors[k], nullptr));
@@ -454,8 +473,20 @@ void CudaBackend::set_triangles(const std::vector<uint32_t>& triangles) {
 
 void CudaBackend::use_frame_buffers(const std::vector<HostBuffer>& buffers) {
     Impl& d = *impl_;
-    for (cudaStream_t s : d.streams) check(cudaStreamSynchronize(s), "cudaStreamSynchronize");
+    // Nothing in flight may use the buffers let go. Letting go never throws (the bake loop
+    // does it while unwinding, after a kernel failed): the sticky error of a failed kernel
+    // is the error of the call that saw it first.
+    cudaError_t synced = cudaSuccess;
+    for (cudaStream_t s : d.streams) {
+        const cudaError_t e = cudaStreamSynchronize(s);
+        if (synced == cudaSuccess) synced = e;
+    }
     d.unregister_buffers();
+    if (buffers.empty()) {
+        cudaGetLastError();
+        return;
+    }
+    check(synced, "cudaStreamSynchronize");
     for (const HostBuffer& b : buffers) {
         if (!b.data || b.floats == 0) continue;
         if (cudaHostRegister(b.data, b.floats * sizeof(float), cudaHostRegisterDefault) ==

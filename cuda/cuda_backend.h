@@ -41,6 +41,10 @@ struct CudaOptions {
     // Vertices per copy-back chunk: chunks alternate between the two streams, so one
     // chunk's copy overlaps the next one's kernel and the host's copy of the previous one.
     size_t chunk_vertices = size_t(1) << 19;
+    // A streamed set: the most keyframes its window holds at once (the scheme's support and
+    // the one read ahead), which must fit in device memory before the first frame; 0: 5,
+    // the most for the local schemes.
+    size_t window_keys = 0;
 };
 
 // What crossed the bus, for tests and the benchmark (keyframes go down once:

@@ -379,7 +379,7 @@ struct Run {
         DeviceChoice choice = choose_device(device, cuda_block);
         choice.quiet = true;
         pool = std::make_unique<ThreadPool>(thread_setting);
-        backend = make_backend(choice, *poses, *pool);
+        backend = make_backend(choice, *poses, *pool, scheme);
         device_note = choice.note;
     }
 };

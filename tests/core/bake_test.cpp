@@ -115,6 +115,39 @@ TEST(Bake, WriterErrorStopsTheBakeWithoutFinish) {
     EXPECT_EQ(sink.indices.size(), 4u);
 }
 
+// A backend that fails as a GPU does after a kernel fault: the blend throws, and so does
+// every call after it, letting go of the frame buffers included (the error is sticky).
+class FaultingBackend final : public Backend {
+public:
+    std::string name() const override { return "faulting"; }
+    void blend(const std::vector<KeyWeight>&, float*, float*) override {
+        if (++blends_ == 3) faulted_ = true;
+        if (faulted_) throw std::runtime_error("CUDA: the kernel faulted");
+    }
+    void use_frame_buffers(const std::vector<HostBuffer>&) override {
+        if (faulted_) throw std::runtime_error("CUDA: sticky error");
+    }
+    void use_keys(const KeyFrames*) override {}
+
+private:
+    int blends_ = 0;
+    bool faulted_ = false;
+};
+
+TEST(Bake, ABackendFailureIsTheBakesErrorEvenWhenReleasingItsBuffersFails) {
+    PoseSet set = random_poses(3, 2, false);
+    Timeline tl = make_timeline(3, 0, {}, 30);
+    FaultingBackend backend;
+    CapturingSink sink;
+    try {
+        bake(BakeContext{set, tl, Scheme::linear, {0, tl.frame_count()}}, backend, sink);
+        FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "CUDA: the kernel faulted");
+    }
+    EXPECT_FALSE(sink.finished);
+}
+
 TEST(Bake, CancelIsSeenBetweenFrames) {
     PoseSet set = random_poses(3, 2, false);
     Timeline tl = make_timeline(3, 0, {}, 30);

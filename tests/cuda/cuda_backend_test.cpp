@@ -129,9 +129,10 @@ TEST(CudaBackendGpu, SmallChunksAgreeForEverySchemeStagedAndDirect) {
         for (bool direct : {false, true}) {
             CudaOptions o;
             o.chunk_vertices = chunk;
-            CudaBackend gpu(poses, o);
+            // The buffers outlive the backend that pins them (a failure returns early).
             const size_t m = poses.vertex_count();
             std::vector<float> gp(3 * m), cp(3 * m), gc(4 * m), cc(4 * m);
+            CudaBackend gpu(poses, o);
             if (direct) gpu.use_frame_buffers({{gp.data(), gp.size()}, {gc.data(), gc.size()}});
             Timeline timeline = make_timeline(poses.keyframe_count(), 0, {}, 30);
             for (Scheme scheme : all_schemes())
@@ -239,7 +240,8 @@ TEST(CudaBackendGpu, KeyframesAreUploadedOnce) {
 
 // A streamed set (the keyframe window): the ring holds only the window's keyframes, each
 // uploaded once as it enters, and every frame of a sequence far longer than the window
-// agrees with the CPU's from a held set, for every scheme.
+// agrees with the CPU's from a held set, for every scheme; in one chunk, and in chunks on
+// both streams (the second stream reads the ring's keys too).
 TEST(CudaBackendGpu, TheRingOfAStreamedSetAgreesOverASequenceLongerThanTheWindow) {
     KB_NEED_GPU();
     struct Frames : FrameSink {
@@ -254,27 +256,32 @@ TEST(CudaBackendGpu, TheRingOfAStreamedSetAgreesOverASequenceLongerThanTheWindow
     PoseSet streamed = stream_from_memory(held);
     ThreadPool pool(4);
     Timeline timeline = make_timeline(held.keyframe_count(), 0, {}, 30);
-    for (Scheme scheme : all_schemes()) {
-        auto cpu = make_cpu_backend(held, pool);
-        CudaBackend gpu(streamed);
-        Frames want, got;
-        want.m = got.m = held.vertex_count();
-        FrameRange all{0, timeline.frame_count()};
-        bake(BakeContext{held, timeline, scheme, all}, *cpu, want);
-        BakeTimings t = bake(BakeContext{streamed, timeline, scheme, all}, gpu, got);
-        ASSERT_EQ(got.positions.size(), want.positions.size());
-        for (size_t f = 0; f < want.positions.size(); ++f) {
-            std::string what = std::string(scheme_name(scheme)) + " frame " + std::to_string(f);
-            expect_agree(got.positions[f], want.positions[f], what + " positions");
-            expect_agree(got.colors[f], want.colors[f], what + " colours");
-            if (HasFailure()) return;
+    for (size_t chunk : {CudaOptions().chunk_vertices, size_t(4099)})
+        for (Scheme scheme : all_schemes()) {
+            auto cpu = make_cpu_backend(held, pool);
+            CudaOptions o;
+            o.chunk_vertices = chunk;
+            CudaBackend gpu(streamed, o);
+            Frames want, got;
+            want.m = got.m = held.vertex_count();
+            FrameRange all{0, timeline.frame_count()};
+            bake(BakeContext{held, timeline, scheme, all}, *cpu, want);
+            BakeTimings t = bake(BakeContext{streamed, timeline, scheme, all}, gpu, got);
+            ASSERT_EQ(got.positions.size(), want.positions.size());
+            for (size_t f = 0; f < want.positions.size(); ++f) {
+                std::string what = std::string(scheme_name(scheme)) + " frame " +
+                                   std::to_string(f) + " chunk " + std::to_string(chunk);
+                expect_agree(got.positions[f], want.positions[f], what + " positions");
+                expect_agree(got.colors[f], want.colors[f], what + " colours");
+                if (HasFailure()) return;
+            }
+            CudaTransfers tr = gpu.transfers();
+            EXPECT_EQ(tr.keyframe_copies, 2 * held.keyframe_count())
+                << "each key once, and colours";
+            EXPECT_LE(tr.ring_peak, scheme_support(scheme, held.keyframe_count()) + 1)
+                << scheme_name(scheme);
+            EXPECT_EQ(t.keys_read, held.keyframe_count() - 1);
         }
-        CudaTransfers tr = gpu.transfers();
-        EXPECT_EQ(tr.keyframe_copies, 2 * held.keyframe_count()) << "each key once, and colours";
-        EXPECT_LE(tr.ring_peak, scheme_support(scheme, held.keyframe_count()) + 1)
-            << scheme_name(scheme);
-        EXPECT_EQ(t.keys_read, held.keyframe_count() - 1);
-    }
 }
 
 TEST(CudaBackendGpu, PosesThatDoNotFitThrowCudaMemoryError) {
@@ -288,6 +295,18 @@ TEST(CudaBackendGpu, PosesThatDoNotFitThrowCudaMemoryError) {
     } catch (const CudaMemoryError& e) {
         EXPECT_NE(std::string(e.what()).find("do not fit"), std::string::npos) << e.what();
     }
+}
+
+// A streamed set must fit as its window will hold it (the global bezier's: every
+// keyframe), checked before the first frame, where --device auto still falls back.
+TEST(CudaBackendGpu, AStreamedSetWhoseWindowDoesNotFitIsRefusedBeforeTheBake) {
+    KB_NEED_GPU();
+    PoseSet streamed = stream_from_memory(random_poses(20, 100000, false));
+    CudaOptions o;
+    o.memory_limit = size_t(8) << 20;  // 5 keys of 1.2 MB and the frame fit; 20 do not
+    EXPECT_NO_THROW(CudaBackend(streamed, o));
+    o.window_keys = 20;
+    EXPECT_THROW(CudaBackend(streamed, o), CudaMemoryError);
 }
 
 TEST(CudaBackendGpu, BadBlockIsAnInputError) {
