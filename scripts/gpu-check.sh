@@ -13,10 +13,13 @@
 #    against the targets of docs/cuda.md;
 # 3. where the full build's packages are present too (a developer's GPU machine), builds
 #    keybake with CUDA and runs the GPU tests with KEYBAKE_REQUIRE_GPU=1.
-# Every step runs under `timeout`; the whole run stays under 6 minutes on a 16-core machine.
+# Every step runs under `timeout`, all of them under 9.5 minutes (a device call's limit is
+# 10); the whole run takes a few minutes on a 16-core machine.
 # Logs and gpu-check.json (the check's JSON object) stay in OUT_DIR whatever happens.
 # Exit: 0 every check passed; 1 a build or a check failed; 3 no usable GPU (the CPU side ran
-# and passed: what CI, which has no GPU, expects).
+# and passed: what CI, which has no GPU, expects). On a machine with an NVIDIA device node
+# (/dev/nvidiactl) or an answering nvidia-smi, "no usable GPU" is a failure (exit 1): the
+# build or the driver is wrong there, not the machine.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT="${1:-gpu-check-out}"
@@ -41,6 +44,8 @@ run() {
 
 step "device"
 gpu=no
+node=no
+[ -e /dev/nvidiactl ] && node=yes
 if command -v nvidia-smi >/dev/null &&
     timeout 20 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.memory \
         --format=csv,noheader >"$OUT/device.txt" 2>&1; then
@@ -50,17 +55,24 @@ else
     echo "no GPU answers (nvidia-smi: $(head -1 "$OUT/device.txt" 2>/dev/null || echo 'not found'))"
 fi
 nvcc --version 2>/dev/null | tail -1 || echo "nvcc not found: the check builds without CUDA"
-# CUDA code for this machine's GPU only (the build is then a minute, not five); without a GPU
-# one architecture shows that it compiles.
+# CUDA code for this machine's GPU only (the build is then a minute, not five); a device node
+# without an answering nvidia-smi gets the default list (real code up to sm_90, and PTX for
+# newer GPUs); no GPU at all, one architecture, which shows that it compiles. Where there is
+# a GPU, CUDA is required (ON: no nvcc is a configure error, not a build without CUDA).
 arch=75-real
-[ "$gpu" = yes ] && arch=native
+cuda=AUTO
+if [ "$gpu" = yes ]; then
+    arch=native cuda=ON
+elif [ "$node" = yes ]; then
+    arch="75-real;80-real;86-real;89-real;90-real;90-virtual" cuda=ON
+fi
 
 step "build the self-contained check ($BUILD, -j$JOBS, CUDA architectures: $arch)"
-run configure.log 120 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
-    -DKEYBAKE_GPU_CHECK_ONLY=ON -DKEYBAKE_CUDA=AUTO -DKEYBAKE_CUDA_ARCHITECTURES="$arch" ||
+run configure.log 90 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
+    -DKEYBAKE_GPU_CHECK_ONLY=ON -DKEYBAKE_CUDA="$cuda" -DKEYBAKE_CUDA_ARCHITECTURES="$arch" ||
     { echo "FAILED: configure (log: $OUT/configure.log)"; exit 1; }
 grep -E "keybake: CUDA" "$OUT/configure.log"
-run build.log 300 cmake --build "$BUILD" -j"$JOBS" --target keybake-gpu-check ||
+run build.log 240 cmake --build "$BUILD" -j"$JOBS" --target keybake-gpu-check ||
     { echo "FAILED: build (log: $OUT/build.log)"; exit 1; }
 # No package in reach: the check links the C/C++ runtime and nothing else (cudart is static).
 ldd "$BUILD/keybake-gpu-check" | tee "$OUT/ldd.txt" | awk '{print "  " $1}'
@@ -72,11 +84,21 @@ if [ -n "$extra" ]; then
 fi
 
 step "keybake-gpu-check (log: $OUT/check.log)"
-timeout --kill-after=10 240 "$BUILD/keybake-gpu-check" --out "$OUT/frames" 2>&1 | tee "$OUT/check.log"
+timeout --kill-after=10 210 "$BUILD/keybake-gpu-check" --out "$OUT/frames" 2>&1 | tee "$OUT/check.log"
 check=${PIPESTATUS[0]}
-tail -1 "$OUT/check.log" >"$OUT/gpu-check.json"
+# Its JSON object is its last line; a check that aborted or timed out has none.
+if tail -1 "$OUT/check.log" | grep -q '^{'; then
+    tail -1 "$OUT/check.log" >"$OUT/gpu-check.json"
+else
+    printf '{"exit":%d,"error":"keybake-gpu-check ended without its JSON (see check.log)"}\n' \
+        "$check" >"$OUT/gpu-check.json"
+fi
 rm -rf "$OUT/frames"
-[ "$check" -eq 124 ] && echo "TIMEOUT: keybake-gpu-check after 240 s"
+[ "$check" -eq 124 ] && echo "TIMEOUT: keybake-gpu-check after 210 s"
+if [ "$check" -eq 3 ] && { [ "$gpu" = yes ] || [ "$node" = yes ]; }; then
+    echo "FAILED: this machine has an NVIDIA GPU (nvidia-smi: $gpu, /dev/nvidiactl: $node), but the check found no usable device"
+    check=1
+fi
 
 if [ "$gpu" = yes ] && [ "$SECONDS" -lt 200 ]; then
     step "full build and GPU tests (only where keybake's packages are installed)"

@@ -197,9 +197,10 @@ void agreement(Results& r, int threads) {
                     continue;  // 2 x 488 chunks is enough
                 CudaOptions o;
                 o.chunk_vertices = chunk;
+                // The buffers outlive the backend that pins them (an exception unwinds both).
+                std::vector<float> gp(3 * m), gc(4 * m), gn(3 * m), cp(3 * m), cc(4 * m);
                 CudaBackend gpu(poses, o);
                 gpu.set_triangles(triangles);
-                std::vector<float> gp(3 * m), gc(4 * m), gn(3 * m), cp(3 * m), cc(4 * m);
                 if (direct) gpu.use_frame_buffers({{gp.data(), gp.size()}, {gc.data(), gc.size()}});
                 Difference pos, col, nor;
                 size_t frames = 0;
@@ -266,23 +267,28 @@ void ring(Results& r, int threads) {
     const size_t p = held.keyframe_count();
     Timeline timeline = make_timeline(p, 0, {}, 30);
     auto cpu = make_cpu_backend(held, pool);
-    for (Scheme scheme : all_schemes()) {
-        CudaBackend gpu(streamed);
-        CompareSink sink(held, *cpu);
-        BakeTimings t =
-            bake(BakeContext{streamed, timeline, scheme, {0, timeline.frame_count()}}, gpu, sink);
-        CudaTransfers tr = gpu.transfers();
-        const size_t support = scheme_support(scheme, p);
-        const bool once = tr.keyframe_copies == 2 * p && t.keys_read == p - 1;
-        const bool flat = tr.ring_peak <= support + 1;
-        r.check(std::string("ring ") + scheme_name(scheme),
-                sink.diff.differing == 0 && once && flat && sink.frames > 0,
-                fmt("%.0f frames, %.0f floats differ; ring held at most %.0f keyframes ",
-                    double(sink.frames), double(sink.diff.differing), double(tr.ring_peak)) +
-                    fmt("(support %.0f + 1); %.0f uploads for %.0f keyframes", double(support),
-                        double(tr.keyframe_copies), double(p)),
-                "\"ring_peak\":" + fmt("%.0f", double(tr.ring_peak)));
-    }
+    // One chunk a frame, and four (on both streams: the second reads the ring's keys too).
+    for (size_t chunk : {CudaOptions().chunk_vertices, size_t(50000)})
+        for (Scheme scheme : all_schemes()) {
+            CudaOptions o;
+            o.chunk_vertices = chunk;
+            CudaBackend gpu(streamed, o);
+            CompareSink sink(held, *cpu);
+            BakeTimings t = bake(
+                BakeContext{streamed, timeline, scheme, {0, timeline.frame_count()}}, gpu, sink);
+            CudaTransfers tr = gpu.transfers();
+            const size_t support = scheme_support(scheme, p);
+            const bool once = tr.keyframe_copies == 2 * p && t.keys_read == p - 1;
+            const bool flat = tr.ring_peak <= support + 1;
+            r.check(std::string("ring ") + scheme_name(scheme) +
+                        (chunk == CudaOptions().chunk_vertices ? "" : ", 4 chunks"),
+                    sink.diff.differing == 0 && once && flat && sink.frames > 0,
+                    fmt("%.0f frames, %.0f floats differ; ring held at most %.0f keyframes ",
+                        double(sink.frames), double(sink.diff.differing), double(tr.ring_peak)) +
+                        fmt("(support %.0f + 1); %.0f uploads for %.0f keyframes", double(support),
+                            double(tr.keyframe_copies), double(p)),
+                    "\"ring_peak\":" + fmt("%.0f", double(tr.ring_peak)));
+        }
 }
 
 // ---- GPU: limits and the per-frame breakdown ----
