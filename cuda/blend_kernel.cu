@@ -76,6 +76,24 @@ cudaError_t launch_blend_any(const float* const* keys, const float* weights, int
     return cudaGetLastError();
 }
 
+namespace {
+
+__global__ void delay_kernel(unsigned long long nanoseconds) {
+    unsigned long long start, now;
+    asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(start));
+    do {
+        __nanosleep(10000);
+        asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(now));
+    } while (now - start < nanoseconds);
+}
+
+}  // namespace
+
+cudaError_t launch_delay(unsigned microseconds, cudaStream_t stream) {
+    delay_kernel<<<1, 1, 0, stream>>>(1000ull * microseconds);
+    return cudaGetLastError();
+}
+
 cudaError_t check_kernel_image() {
     cudaFuncAttributes attributes;
     return cudaFuncGetAttributes(&attributes, blend_fixed_kernel<3, 3>);

@@ -391,6 +391,9 @@ void CudaBackend::key_entered(size_t k) {
     float* colors = nullptr;
     cudaEvent_t uploaded = nullptr;
     try {
+        if (d.options.upload_delay_us)
+            check(cuda::launch_delay(d.options.upload_delay_us, d.copy_stream),
+                  "launching delay_kernel");
         send(positions, d.window->positions(k), 3 * m);
         if (d.blend_colors) {
             colors = take(d.free_colors, 4 * m, "keyframe colours");

@@ -45,6 +45,9 @@ struct CudaOptions {
     // the one read ahead), which must fit in device memory before the first frame; 0: 5,
     // the most for the local schemes.
     size_t window_keys = 0;
+    // Tests: each keyframe upload of a streamed set waits this long on the copy stream
+    // first, so that a blend that does not wait for its keys' uploads reads stale buffers.
+    unsigned upload_delay_us = 0;
 };
 
 // What crossed the bus, for tests and the benchmark (keyframes go down once:

@@ -42,6 +42,11 @@ cudaError_t launch_vertex_normals(const float* face_normals, const uint32_t* ver
                                   const uint32_t* vertex_triangles, size_t vertex_count,
                                   float* normals, int block, cudaStream_t stream);
 
+// One thread that spins for `microseconds` on `stream` (the device's clock): what a test
+// queues before each keyframe upload, so that a blend that does not wait for its upload
+// reads the buffer before the keyframe is in it.
+cudaError_t launch_delay(unsigned microseconds, cudaStream_t stream);
+
 // cudaSuccess when the blend kernel has code the current device can run (a real image or
 // PTX it can compile), else the error (cudaErrorNoKernelImageForDevice...).
 cudaError_t check_kernel_image();

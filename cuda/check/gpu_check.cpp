@@ -267,11 +267,14 @@ void ring(Results& r, int threads) {
     const size_t p = held.keyframe_count();
     Timeline timeline = make_timeline(p, 0, {}, 30);
     auto cpu = make_cpu_backend(held, pool);
-    // One chunk a frame, and four (on both streams: the second reads the ring's keys too).
+    // One chunk a frame, and four (on both streams: the second reads the ring's keys too)
+    // with every upload held back 2 ms on its stream (a blend that did not wait for it would
+    // read a stale buffer).
     for (size_t chunk : {CudaOptions().chunk_vertices, size_t(50000)})
         for (Scheme scheme : all_schemes()) {
             CudaOptions o;
             o.chunk_vertices = chunk;
+            o.upload_delay_us = chunk == 50000 ? 2000 : 0;
             CudaBackend gpu(streamed, o);
             CompareSink sink(held, *cpu);
             BakeTimings t = bake(
@@ -281,7 +284,7 @@ void ring(Results& r, int threads) {
             const bool once = tr.keyframe_copies == 2 * p && t.keys_read == p - 1;
             const bool flat = tr.ring_peak <= support + 1;
             r.check(std::string("ring ") + scheme_name(scheme) +
-                        (chunk == CudaOptions().chunk_vertices ? "" : ", 4 chunks"),
+                        (chunk == CudaOptions().chunk_vertices ? "" : ", 4 chunks, late uploads"),
                     sink.diff.differing == 0 && once && flat && sink.frames > 0,
                     fmt("%.0f frames, %.0f floats differ; ring held at most %.0f keyframes ",
                         double(sink.frames), double(sink.diff.differing), double(tr.ring_peak)) +

@@ -241,7 +241,8 @@ TEST(CudaBackendGpu, KeyframesAreUploadedOnce) {
 // A streamed set (the keyframe window): the ring holds only the window's keyframes, each
 // uploaded once as it enters, and every frame of a sequence far longer than the window
 // agrees with the CPU's from a held set, for every scheme; in one chunk, and in chunks on
-// both streams (the second stream reads the ring's keys too).
+// both streams (the second stream reads the ring's keys too) with every upload held back
+// 2 ms on its stream (a blend that did not wait for it would read a stale buffer).
 TEST(CudaBackendGpu, TheRingOfAStreamedSetAgreesOverASequenceLongerThanTheWindow) {
     KB_NEED_GPU();
     struct Frames : FrameSink {
@@ -261,6 +262,7 @@ TEST(CudaBackendGpu, TheRingOfAStreamedSetAgreesOverASequenceLongerThanTheWindow
             auto cpu = make_cpu_backend(held, pool);
             CudaOptions o;
             o.chunk_vertices = chunk;
+            o.upload_delay_us = chunk == 4099 ? 2000 : 0;
             CudaBackend gpu(streamed, o);
             Frames want, got;
             want.m = got.m = held.vertex_count();
