@@ -485,10 +485,7 @@ void CudaBackend::use_frame_buffers(const std::vector<HostBuffer>& buffers) {
         if (synced == cudaSuccess) synced = e;
     }
     d.unregister_buffers();
-    if (buffers.empty()) {
-        cudaGetLastError();
-        return;
-    }
+    if (buffers.empty()) return;
     check(synced, "cudaStreamSynchronize");
     for (const HostBuffer& b : buffers) {
         if (!b.data || b.floats == 0) continue;
