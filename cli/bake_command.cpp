@@ -66,43 +66,43 @@ nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline
     return j;
 }
 
-}  // namespace
+// The poses no frame of this run weighs (a slice's, --time's), whose check may go on while
+// it bakes; empty when it weighs every pose, or when its timing does not read (the run says
+// why, after the poses).
+std::vector<bool> unread_poses(const BakeFlags& s, Scheme scheme, size_t keys) {
+    if (keys < 3) return {};
+    try {
+        const Timeline timeline = timeline_for(s.timing, keys);
+        const bool at_time = !std::isnan(s.time);
+        if (at_time) check_key_time("--time", s.time, timeline);
+        const FrameRange range =
+            at_time ? FrameRange{0, 1} : frame_range_for(s.timing, timeline.frame_count());
+        if (range.count() == timeline.frame_count() && !at_time) return {};
+        const PoseSet none;
+        BakeContext context{none, timeline, scheme, range};
+        if (at_time)
+            context.frame_at = [&](int64_t) -> FrameWeights {
+                return {s.time, scheme_weights(scheme, timeline.key_times, s.time)};
+            };
+        std::vector<bool> unread(keys);
+        const std::vector<KeyUse> uses = key_uses(context, keys);
+        for (size_t k = 0; k < keys; ++k) unread[k] = uses[k].first < 0;
+        return unread;
+    } catch (const InputError&) {
+        return {};
+    }
+}
 
-nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks& run_hooks) {
-    auto start = std::chrono::steady_clock::now();
-    ThreadPool pool(s.threads);
+// A run whose check of the poses it does not read found one not as pose 0 (or had not
+// ended when the run failed, and then did): done again, every pose checked first.
+struct CheckAgain {};
 
-    // Everything that can be checked before reading the poses is checked first.
-    BakePlan plan = plan_bake(s);
+// The run once the poses are read: what is checked before the bake, the bake, the summary.
+nlohmann::json bake_checked(const BakeFlags& s, PoseSet& poses, const RunHooks& run_hooks,
+                            std::chrono::steady_clock::time_point start, ThreadPool& pool,
+                            BakePlan& plan, DeviceChoice& device, std::vector<std::string>& notes,
+                            std::vector<std::string>& warnings, std::unique_ptr<FrameSink>& sink) {
     const Scheme scheme = plan.scheme;
-    DeviceChoice device = choose_device(s.device, s.cuda_block);
-    device.quiet = s.quiet;
-    std::vector<std::string> notes;
-    plan.sink.notes = &notes;
-    plan.sink.pool = &pool;  // glTF reads its keyframes on it
-    std::unique_ptr<FrameSink> sink;
-    // One run per output at a time (exit 1 naming the holder). A frame pattern locks only
-    // the frames --frames selects, so the slices of a farm split run side by side.
-    std::optional<OutputLock> lock;
-    if (!s.dry_run) {
-        FrameRange frames = plan.sink.pattern
-                                ? frame_range_for(s.timing, INT64_MAX)  // clipped later
-                                : FrameRange{0, INT64_MAX};
-        lock.emplace(s.output, frames.first, frames.last);
-        sink = plan.format->make_sink(plan.sink);
-    }
-
-    std::vector<std::string> warnings;
-    PoseSet read;
-    if (!given_poses) {
-        std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
-        if (plan.format->companion) own.push_back(plan.format->companion(s.output));
-        // Streamed: outputs made of blended frames read the keyframes as the window needs
-        // them (core/key_window.h); glTF reads each once as it writes its morph target
-        // (twice with --compress), a batch on the pool at a time.
-        read = load_poses_streamed(input_paths(s.inputs, s.ext, own), pool, warnings);
-    }
-    PoseSet& poses = given_poses ? *given_poses : read;
     // Every keyframe read from the files, by the window or by the glTF writer (--json).
     std::shared_ptr<const CountingKeySource> reads = count_reads(poses);
     choose_texture(poses, s.texture, s.no_texture, warnings);
@@ -159,10 +159,12 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
             context.frame_at = [&](int64_t) -> FrameWeights {
                 return {s.time, scheme_weights(scheme, timeline.key_times, s.time)};
             };
+        context.cancel = run_hooks.cancel;
         if (s.skip_existing) context.skip = [&](int64_t f) { return existing.count(f) > 0; };
         timings = bake(context, *backend, *sink, hooks);
     } catch (const Cancelled& c) {
         progress.clear();
+        if (poses.later_check) poses.later_check->abandon();  // its frames are not committed
         throw Interrupted{c.signal, sink->outputs().size()};
     }
     progress.clear();
@@ -222,6 +224,8 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
           {"read", reads ? reads->count() : timings.keys_read},
           {"checked_whole",
            poses.streamed() ? nlohmann::json(poses.streamed_checked_whole) : nlohmann::json()},
+          {"checked_while_baking",
+           poses.streamed() ? nlohmann::json(poses.streamed_checked_later) : nlohmann::json()},
           // The window's, when one ran (the glTF writer reads on its own).
           {"held_peak",
            sink->needs_positions() ? nlohmann::json(timings.keys_peak) : nlohmann::json()}}},
@@ -232,6 +236,73 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
           {"total", total}}}};
     if (at_time) j["time"] = s.time;
     return j;
+}
+
+nlohmann::json bake_once(const BakeFlags& s, PoseSet* given_poses, const RunHooks& run_hooks,
+                         std::chrono::steady_clock::time_point start, ThreadPool& pool,
+                         BakePlan& plan, DeviceChoice& device, std::vector<std::string>& notes,
+                         bool check_later) {
+    const Scheme scheme = plan.scheme;
+    notes.clear();
+    std::unique_ptr<FrameSink> sink;
+    if (!s.dry_run) sink = plan.format->make_sink(plan.sink);
+
+    std::vector<std::string> warnings;
+    PoseSet read;
+    if (!given_poses) {
+        std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
+        if (plan.format->companion) own.push_back(plan.format->companion(s.output));
+        const std::vector<std::string> paths = input_paths(s.inputs, s.ext, own);
+        std::vector<bool> later;
+        if (check_later && sink->holds_commits()) later = unread_poses(s, scheme, paths.size());
+        // Streamed: outputs made of blended frames read the keyframes as the window needs
+        // them (core/key_window.h); glTF reads each once as it writes its morph target
+        // (twice with --compress), a batch on the pool at a time.
+        read = load_slice_poses(paths, pool, warnings, later);
+    }
+    PoseSet& poses = given_poses ? *given_poses : read;
+    try {
+        return bake_checked(s, poses, run_hooks, start, pool, plan, device, notes, warnings, sink);
+    } catch (const Interrupted&) {
+        throw;
+    } catch (...) {
+        if (poses.later_check && !poses.later_check->settle()) throw CheckAgain{};
+        throw;
+    }
+}
+
+}  // namespace
+
+nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks& run_hooks) {
+    auto start = std::chrono::steady_clock::now();
+    ThreadPool pool(s.threads);
+
+    // Everything that can be checked before reading the poses is checked first.
+    BakePlan plan = plan_bake(s);
+    DeviceChoice device = choose_device(s.device, s.cuda_block);
+    device.quiet = s.quiet;
+    std::vector<std::string> notes;
+    plan.sink.notes = &notes;
+    plan.sink.pool = &pool;  // glTF reads its keyframes on it
+    // One run per output at a time (exit 1 naming the holder). A frame pattern locks only
+    // the frames --frames selects, so the slices of a farm split run side by side.
+    std::optional<OutputLock> lock;
+    if (!s.dry_run) {
+        FrameRange frames = plan.sink.pattern
+                                ? frame_range_for(s.timing, INT64_MAX)  // clipped later
+                                : FrameRange{0, INT64_MAX};
+        lock.emplace(s.output, frames.first, frames.last);
+    }
+    // A slice into a sink that holds its commits checks the poses it never reads while it
+    // bakes; when one of them is not as pose 0, or the run fails before that check ends and
+    // it then finds one, the run is done again as a whole run is: every pose checked first.
+    for (bool check_later = !given_poses && !s.dry_run;; check_later = false) {
+        try {
+            return bake_once(s, given_poses, run_hooks, start, pool, plan, device, notes,
+                             check_later);
+        } catch (const CheckAgain&) {
+        }
+    }
 }
 
 Command add_bake_command(CLI::App& app) {

@@ -16,7 +16,11 @@ FrameWeights frame_weights(const BakeContext& context, int64_t f) {
 }
 
 std::vector<KeyUse> key_uses(const BakeContext& context) {
-    std::vector<KeyUse> uses(context.poses.keyframe_count());
+    return key_uses(context, context.poses.keyframe_count());
+}
+
+std::vector<KeyUse> key_uses(const BakeContext& context, size_t keys) {
+    std::vector<KeyUse> uses(keys);
     for (int64_t f = context.range.first; f < context.range.last; ++f) {
         if (context.skip && context.skip(f)) continue;
         for (const KeyWeight& kw : frame_weights(context, f).weights) {

@@ -21,12 +21,6 @@ struct BakeTimings {
     size_t keys_read = 0, keys_peak = 0;
 };
 
-// Raised when `cancel` becomes true between frames (SIGINT/SIGTERM): outputs not yet
-// final are discarded by their owners.
-struct Cancelled {
-    int signal;
-};
-
 struct BakeHooks {
     const std::atomic<int>* cancel = nullptr;  // non-zero: stop, throw Cancelled{value}
     std::function<void(int64_t done, int64_t total)> progress;
@@ -47,5 +41,7 @@ FrameWeights frame_weights(const BakeContext& context, int64_t f);
 
 // The frames of context.range (less those context.skip skips) that use each keyframe.
 std::vector<KeyUse> key_uses(const BakeContext& context);
+// The same for `keys` keyframes, whatever context.poses holds (before the poses are read).
+std::vector<KeyUse> key_uses(const BakeContext& context, size_t keys);
 
 }  // namespace kb

@@ -1,5 +1,6 @@
 #pragma once
 // Consumers of baked frames: the file writers in io/ and the renderer in render/.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -10,6 +11,13 @@
 #include "core/timeline.h"
 
 namespace kb {
+
+// Raised when a cancel flag becomes non-zero (SIGINT/SIGTERM): between frames (BakeHooks),
+// or in a sink's finish() (BakeContext::cancel). Outputs not yet final are discarded by
+// their owners.
+struct Cancelled {
+    int signal;
+};
 
 // What frame f shows: its time and the keyframe weights that make it.
 struct FrameWeights {
@@ -28,6 +36,9 @@ struct BakeContext {
     std::function<FrameWeights(int64_t)> frame_at = {};
     // Set: frames for which it is true are neither blended nor written (--skip-existing).
     std::function<bool(int64_t)> skip = {};
+    // Set: a sink whose finish() does most of the work (glTF reads every keyframe there)
+    // stops between its steps when it is non-zero, throwing Cancelled.
+    const std::atomic<int>* cancel = nullptr;
 };
 
 struct Frame {
@@ -43,6 +54,10 @@ public:
     virtual ~FrameSink() = default;
     // False for sinks that use only the weights (glTF): the bake loop then blends nothing.
     virtual bool needs_positions() const { return true; }
+    // True for sinks that commit no file while the poses' later check (PoseSet::later_check)
+    // runs, and throw LaterCheckFailed when it fails: a bake into one may be handed a set
+    // whose check is not done.
+    virtual bool holds_commits() const { return false; }
     virtual void begin(const BakeContext& context) {}
     // Frames arrive in increasing order, one call at a time (not necessarily from the
     // thread that called begin).

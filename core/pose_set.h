@@ -25,6 +25,34 @@ public:
     virtual void read(size_t k, std::span<float> positions, std::span<float> colors) const = 0;
 };
 
+// The part of a streamed set's topology check that may end while the bake runs: the poses
+// no frame of the bake reads (a slice's), compared with pose 0's text on a thread of the
+// check's own (load_poses_streamed's `later`). A sink commits no file before wait() says
+// true; false: some pose's bytes were not pose 0's (read whole it may still match, or not),
+// and the run is done again with every pose checked before the first frame, so it ends as a
+// whole run would, exit 2 naming the pose included.
+class LaterCheck {
+public:
+    virtual ~LaterCheck() = default;
+    // True once wait() would not block.
+    virtual bool done() const = 0;
+    // Blocks until every pose is checked (or a difference is found, or abandon()): true when
+    // each had pose 0's bytes. From any thread.
+    virtual bool wait() const = 0;
+    // wait(), checking the poses left on the threads of the pool the load ran on too: only
+    // from the thread that ran the load, while that pool is idle. A non-zero `cancel` stops
+    // it as abandon() does (then false).
+    virtual bool settle(const std::atomic<int>* cancel = nullptr) = 0;
+    // The run stops (interrupted): the poses not yet checked are not, and wait() says false.
+    virtual void abandon() = 0;
+};
+
+// What a sink throws instead of committing when LaterCheck::wait() says false.
+struct LaterCheckFailed : std::runtime_error {
+    LaterCheckFailed()
+        : std::runtime_error("a pose the bake does not read is not as pose 0 (checked again)") {}
+};
+
 struct PoseSet {
     std::vector<std::string> names;  // one per keyframe (the input paths)
     // One #V by 3 array per keyframe, in one block; in a streamed set, pose 0's only.
@@ -42,6 +70,11 @@ struct PoseSet {
     // pose 0's, or bytes that differ from it), each parsed in full rather than compared.
     size_t streamed_checked_whole = 0;
     bool streamed_colors_blend = false;  // a streamed set: every pose has colours
+    // A streamed set whose check of the poses the bake does not read goes on (null: every
+    // pose was checked before the load returned). Its verdict assumes those poses are as
+    // pose 0, colours included.
+    std::shared_ptr<LaterCheck> later_check;
+    size_t streamed_checked_later = 0;   // how many poses it checks (0 without one)
     std::vector<uint32_t> face_offsets;  // shared faces, CSR as in Mesh
     std::vector<uint32_t> face_indices;
     // Texture coordinates, static like the faces: pose 0's (#V by 2, v up as in the files),

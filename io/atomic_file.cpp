@@ -80,6 +80,11 @@ void AtomicFile::flush() {
     buffer_.clear();
 }
 
+void AtomicFile::flush_and_release() {
+    flush();
+    std::string().swap(buffer_);
+}
+
 void AtomicFile::start_writeback() {
 #ifdef SYNC_FILE_RANGE_WRITE
     if (fd_ >= 0) sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);
@@ -176,7 +181,7 @@ void AtomicFile::copy_buffered(AtomicFile& source, size_t offset, size_t size) {
     }
 }
 
-void AtomicFile::commit() {
+void AtomicFile::commit(const std::function<void()>& before_rename) {
     sync_every_ = 0;  // the fsync below makes the rest durable
     flush();
     // A background sync's error is reported here: the kernel reports a writeback error once
@@ -192,6 +197,7 @@ void AtomicFile::commit() {
         fail("close failed");
     }
     fd_ = -1;
+    if (before_rename) before_rename();
     if (rename(temp_.c_str(), path_.c_str()) != 0) fail("rename failed");
     temp_.clear();
 }

@@ -5,6 +5,7 @@
 // and never clobbers a previous good output.
 #include <atomic>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -25,6 +26,9 @@ public:
     // Hands everything written so far to the kernel (the slow fsync can then run on
     // another thread while the caller writes the next file). Throws OutputError.
     void flush();
+    // flush(), and lets go of the write buffer: a file that then waits for its commit holds
+    // only its descriptor. Writing after it still works (a new buffer grows).
+    void flush_and_release();
     // Asks the kernel to start writing the flushed bytes to disk now, without waiting, so the
     // fsync of commit() has less left to do. Advisory: never fails.
     void start_writeback();
@@ -34,8 +38,10 @@ public:
     // the disk's cache flush then overlaps the writing instead of all of it waiting in
     // commit(). A failed sync is commit()'s error. 0: never (the default).
     void sync_every(size_t bytes) { sync_every_ = bytes; }
-    // Flushes, fsyncs, renames into place. Throws OutputError.
-    void commit();
+    // Flushes, fsyncs, renames into place. Throws OutputError. `before_rename`, when set, is
+    // called once the bytes are durable: what it throws leaves the file unnamed (the
+    // destructor removes it).
+    void commit(const std::function<void()>& before_rename = {});
     // Appends the first `size` bytes written to `source` (flushed first), copied by the
     // kernel (copy_file_range) where it can, else through a buffer. A file never committed
     // is a scratch file this way: the glTF writer streams a .glb's binary chunk to one,

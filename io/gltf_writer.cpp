@@ -10,6 +10,7 @@
 #include "io/gltf_writer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -82,8 +83,9 @@ std::vector<uint32_t> triangulate_on(ThreadPool* pool, const float* positions, s
 // keyframes are used where they are; a streamed set's are read into the batch's slots.
 class PoseReader final : public gltf::KeyframePass {
 public:
-    PoseReader(const PoseSet& poses, const std::vector<uint32_t>& triangles, ThreadPool* pool)
-        : poses_(poses), triangles_(triangles), pool_(pool) {}
+    PoseReader(const PoseSet& poses, const std::vector<uint32_t>& triangles, ThreadPool* pool,
+               const std::atomic<int>* cancel)
+        : poses_(poses), triangles_(triangles), pool_(pool), cancel_(cancel) {}
 
     size_t slots() const override { return pool_ ? size_t(pool_->thread_count()) : 1; }
 
@@ -94,6 +96,7 @@ public:
         slots.resize(std::min(this->slots(), std::max<size_t>(p, 2) - 1));
         if (alongside && p < 2) alongside();
         for (size_t first = 1; first < p; first += slots.size()) {
+            if (cancel_ && cancel_->load()) throw Cancelled{cancel_->load()};
             const size_t count = std::min(slots.size(), p - first);
             auto read_one = [&](size_t i) {
                 read(first + i, normals, slots[i]);
@@ -167,6 +170,7 @@ private:
     const PoseSet& poses_;
     const std::vector<uint32_t>& triangles_;
     ThreadPool* pool_;
+    const std::atomic<int>* cancel_;
     std::vector<Slot> slots_;
     bool colors_differ_ = false;
 };
@@ -181,6 +185,7 @@ public:
 
     void begin(const BakeContext& context) override {
         poses_ = &context.poses;
+        cancel_ = context.cancel;
         check_poses();
         prepare_mesh();
         key_times_ = context.timeline.key_times;
@@ -217,7 +222,7 @@ public:
         // another; named after the .glb either way, so that an error writing it names the
         // output). Neither is final until the whole is written.
         AtomicFile bin(options_.binary ? path_ : gltf_buffer_path(path_));
-        PoseReader keyframes(*poses_, triangles_, pool_);
+        PoseReader keyframes(*poses_, triangles_, pool_, cancel_);
         gltf::Layout layout = gltf::plan_layout(
             {path_, *poses_, triangles_, normals_, keyframes, curves_, times_, std::move(weights_),
              std::move(embedded), poses_->has_materials() ? &material_triangles_ : nullptr},
@@ -240,6 +245,7 @@ public:
             }
         }
         std::string json = gltf_document(layout, *poses_, path_, options_);
+        if (cancel_ && cancel_->load()) throw Cancelled{cancel_->load()};
         if (options_.binary) {
             gltf::write_glb(path_, std::move(json), layout.buffers, bin);
             outputs_ = {path_};
@@ -405,6 +411,7 @@ private:
     GltfOptions options_;
     std::vector<std::string>* notes_;
     ThreadPool* pool_;  // null: the keyframes are read on the calling thread
+    const std::atomic<int>* cancel_ = nullptr;
 
     const PoseSet* poses_ = nullptr;
     std::vector<double> key_times_;

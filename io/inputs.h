@@ -68,6 +68,12 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
 // is written.
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings);
+// The same, for a bake that never reads the poses marked in `later` (a slice's): when pose 0
+// and they are text poses in one folder, they are compared with pose 0's text while the bake
+// runs instead (the set's later_check), as if they matched; a sink commits nothing until that
+// check says so (FrameSink::holds_commits).
+PoseSet load_slice_poses(const std::vector<std::string>& paths, ThreadPool& pool,
+                         std::vector<std::string>& warnings, const std::vector<bool>& later);
 
 // A PLY's TextureFile (pose 0's, `first`) and material textures resolved against its
 // directory, as load_poses does: materials compare across poses as resolved paths.

@@ -8,7 +8,9 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <future>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -339,12 +341,13 @@ public:
     Committer(const Committer&) = delete;
     Committer& operator=(const Committer&) = delete;
 
-    std::shared_future<void> commit(AtomicFile* file) {
+    // `before_rename`: as AtomicFile::commit's.
+    std::shared_future<void> commit(AtomicFile* file, std::function<void()> before_rename) {
         std::promise<void> done;
         std::shared_future<void> future = done.get_future().share();
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            jobs_.push_back({file, std::move(done)});
+            jobs_.push_back({file, std::move(before_rename), std::move(done)});
         }
         ready_.notify_one();
         return future;
@@ -353,6 +356,7 @@ public:
 private:
     struct Job {
         AtomicFile* file = nullptr;
+        std::function<void()> before_rename;
         std::promise<void> done;
     };
 
@@ -367,7 +371,7 @@ private:
                 jobs_.pop_front();
             }
             try {
-                job.file->commit();
+                job.file->commit(job.before_rename);
                 job.done.set_value();
             } catch (...) {
                 job.done.set_exception(std::current_exception());
@@ -390,6 +394,8 @@ public:
 
     void begin(const BakeContext& context) override {
         const PoseSet& poses = context.poses;
+        later_ = poses.later_check;
+        cancel_ = context.cancel;
         const std::string first = pattern_ ? pattern_->format(context.range.first) : path_;
         const std::string dir = std::filesystem::path(first).parent_path().string();
         std::string texture, mtl;
@@ -407,6 +413,8 @@ public:
         committer_ = std::make_unique<Committer>();
     }
 
+    bool holds_commits() const override { return true; }
+
     ~FrameMeshWriter() override {
         for (Commit& c : committing_)
             if (c.done.valid()) c.done.wait();  // never unlink under a running fsync
@@ -416,21 +424,29 @@ public:
     // The fsync + rename of a written frame runs on a commit thread while the next frames are
     // written: up to kInFlight frames wait on the disk at once, so its sync latency neither
     // stalls the writes nor serialises the syncs. The bytes are in the page cache already;
-    // each frame in flight holds only a file descriptor.
+    // each frame in flight holds only a file descriptor. While the poses' later check runs,
+    // up to kHeld frames wait for it, synced but not renamed.
     void write_frame(const Frame& frame) override {
         if (!pattern_ && frames_++ > 0)
             throw InputError(path_ + ": one file takes one frame (use a frame field, frame_%04d)");
         auto file = std::make_unique<AtomicFile>(pattern_ ? pattern_->format(frame.index) : path_);
         encoder_->write(*file, frame.positions, frame.colors);
-        file->flush();
+        file->flush_and_release();
         file->start_writeback();
-        if (committing_.size() >= kInFlight) wait_for_oldest();
+        if (committing_.size() >= (later_ && !later_->done() ? kHeld : kInFlight))
+            wait_for_oldest();
         AtomicFile* f = file.get();
-        committing_.push_back({std::move(file), committer_->commit(f)});
+        std::function<void()> checked;
+        if (later_)
+            checked = [later = later_] {
+                if (!later->wait()) throw LaterCheckFailed();
+            };
+        committing_.push_back({std::move(file), committer_->commit(f, std::move(checked))});
     }
 
     // Frames are committed, and listed as outputs, in frame order.
     void finish() override {
+        settle();
         while (!committing_.empty()) wait_for_oldest();
     }
 
@@ -450,6 +466,7 @@ public:
 
 private:
     static constexpr size_t kInFlight = Committer::kThreads;
+    static constexpr size_t kHeld = 64;
 
     // OBJ frames with a texture or several materials: one MTL (`text`) for the sequence,
     // beside the frames, named after the pattern's file name without its frame field
@@ -462,11 +479,20 @@ private:
             stem.pop_back();
         if (stem.empty()) stem = "material";
         const std::string name = stem + ".mtl";
+        settle();  // nothing is written before the poses' check has passed
         AtomicFile mtl((std::filesystem::path(dir) / name).string());
         mtl.write(text);
         mtl.commit();
         outputs_.push_back(mtl.path());
         return name;
+    }
+
+    // Waits for the poses' later check, if any, helping it: throws Cancelled when the run is
+    // stopped meanwhile, LaterCheckFailed when the check fails.
+    void settle() {
+        if (!later_ || later_->settle(cancel_)) return;
+        if (cancel_ && cancel_->load()) throw Cancelled{cancel_->load()};
+        throw LaterCheckFailed();
     }
 
     struct Commit {
@@ -503,6 +529,8 @@ private:
     std::deque<Commit> committing_;  // written, being committed, oldest first
     std::unique_ptr<Committer> committer_;
     std::vector<std::string> outputs_;
+    std::shared_ptr<LaterCheck> later_;  // the poses' check still running, or null
+    const std::atomic<int>* cancel_ = nullptr;
 };
 
 class Pc2Writer final : public FrameSink {

@@ -9,6 +9,7 @@
 #include <cfloat>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstring>
 #include <exception>
@@ -17,6 +18,8 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -502,14 +505,14 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
 // when pose 0 is not such a file, or x, y or z is not a float or double property (then
 // every keyframe is read by read_mesh).
 struct TextDecoder {
-    std::string extension;
-    VertexLines lines;
-    std::string tail;     // pose 0's, from its first face line on
+    // Pose 0's layout and tail, from its first face line on (shared with the check of the
+    // poses the bake does not read, while it runs).
+    std::shared_ptr<const AsciiFirst> first;
     bool colors = false;  // red, green, blue (and alpha) read too
     size_t last = 0;      // the last property read on each line
 
-    static std::optional<TextDecoder> make(AsciiFirst& first, bool colors) {
-        const VertexLines& l = first.lines;
+    static std::optional<TextDecoder> make(std::shared_ptr<const AsciiFirst> first, bool colors) {
+        const VertexLines& l = first->lines;
         size_t last = 0;
         for (int c = 0; c < 3; ++c) {
             if (l.xyz[c] < 0 || !l.props[size_t(l.xyz[c])].real) return std::nullopt;
@@ -521,8 +524,7 @@ struct TextDecoder {
             for (int c = 0; c < 4; ++c)
                 if (l.color[c] >= 0) last = std::max(last, size_t(l.color[c]));
         }
-        return TextDecoder{first.extension, std::move(first.lines), std::move(first.tail), colors,
-                           last};
+        return TextDecoder{std::move(first), colors, last};
     }
 
     // Keyframe `path` into positions (3 m) and, when colours blend, colours (4 m), or false
@@ -530,6 +532,9 @@ struct TextDecoder {
     // reader takes (read_mesh then reads it and says why).
     bool read(const std::string& path, float* positions, float* rgba,
               const std::optional<FileStamp>& checked) const {
+        const std::string& extension = first->extension;
+        const VertexLines& lines = first->lines;
+        const std::string& tail = first->tail;
         if (lower_extension(path) != extension || colors != (rgba != nullptr)) return false;
         Fd file(path);
         if (!file.size) return false;
@@ -809,22 +814,132 @@ private:
     std::vector<std::optional<FileStamp>> stamps_;  // of the poses checked by their bytes
 };
 
+// The check of text poses the bake does not read, while it runs: each compared with pose 0's
+// text (same_ascii_pose) on a thread started here and, once settle() is called, on the
+// load's pool too. The first pose whose bytes differ ends it: the run is done again with every
+// pose checked first, which says what differs (or that nothing does).
+class TextLaterCheck final : public LaterCheck {
+public:
+    TextLaterCheck(std::vector<std::string> paths, std::shared_ptr<const AsciiFirst> first,
+                   ThreadPool& pool)
+        : paths_(std::move(paths)),
+          first_(std::move(first)),
+          pool_(pool),
+          thread_([this] { work(); }) {}
+    ~TextLaterCheck() override {
+        abandon();
+        thread_.join();
+    }
+
+    bool done() const override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return settled();
+    }
+    bool wait() const override {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [this] { return settled(); });
+        return !differs_ && !stopped_;
+    }
+    bool settle(const std::atomic<int>* cancel) override {
+        pool_.run(size_t(pool_.thread_count()), [this, cancel](size_t) { work(cancel); });
+        return wait();
+    }
+    void abandon() override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stopped_ = true;
+        changed_.notify_all();
+    }
+
+private:
+    bool settled() const {
+        return (next_ == paths_.size() || differs_ || stopped_) && running_ == 0;
+    }
+    void work(const std::atomic<int>* cancel = nullptr) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        while (next_ < paths_.size() && !differs_ && !stopped_) {
+            if (cancel && cancel->load()) {
+                stopped_ = true;
+                changed_.notify_all();
+                break;
+            }
+            const std::string& path = paths_[next_++];
+            ++running_;
+            lock.unlock();
+            bool same = false;
+            try {
+                std::optional<FileStamp> stamp;
+                same = same_ascii_pose(path, *first_, stamp);
+            } catch (...) {
+            }
+            lock.lock();
+            --running_;
+            differs_ = differs_ || !same;
+            changed_.notify_all();
+        }
+    }
+
+    const std::vector<std::string> paths_;
+    // What the poses are compared with (its layout, texture coordinates and tail; its file
+    // is let go by the load, which parses it, meanwhile).
+    const std::shared_ptr<const AsciiFirst> first_;
+    ThreadPool& pool_;
+    mutable std::mutex mutex_;
+    mutable std::condition_variable changed_;
+    size_t next_ = 0, running_ = 0;
+    bool differs_ = false, stopped_ = false;
+    std::thread thread_;  // last: started once the rest is set
+};
+
 }  // namespace
 
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings) {
+    return load_slice_poses(paths, pool, warnings, {});
+}
+
+PoseSet load_slice_poses(const std::vector<std::string>& paths, ThreadPool& pool,
+                         std::vector<std::string>& warnings, const std::vector<bool>& later) {
     if (paths.empty()) throw InputError("no poses");
     const size_t p = paths.size();
     // Pose 0's face bytes (read, not parsed), then on the pool: pose 0 parsed (task 0) while
     // every other pose's face bytes are compared with them, one file per thread.
     std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
-    std::optional<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
-    if (!first_faces && p > 1) first_ascii = ascii_first(paths[0]);
+    std::shared_ptr<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
+    if (!first_faces && p > 1)
+        if (std::optional<AsciiFirst> a = ascii_first(paths[0]))
+            first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
     Mesh mesh;
     std::exception_ptr first_error;
     std::vector<char> same_bytes(p, 0);
     std::vector<std::optional<FileStamp>> stamps(p);  // of the poses as they were checked
-    pool.run(p, [&](size_t k) {
+    // Text poses the bake does not read, beside pose 0's folder (materials resolve there):
+    // checked while it runs, the others now.
+    const auto folder = [](const std::string& path) {
+        return std::filesystem::path(path).parent_path();
+    };
+    const auto deferred = [&](size_t k) {
+        return first_ascii && k < later.size() && later[k] && folder(paths[k]) == folder(paths[0]);
+    };
+    std::vector<std::string> later_paths;
+    for (size_t k = 1; k < p; ++k)
+        if (deferred(k)) later_paths.push_back(paths[k]);
+    const size_t checked_later = later_paths.size();
+    std::shared_ptr<TextLaterCheck> later_check;
+    if (!later_paths.empty()) {
+        try {
+            later_check =
+                std::make_shared<TextLaterCheck>(std::move(later_paths), first_ascii, pool);
+        } catch (const std::system_error&) {  // no thread to be had: checked now
+        }
+    }
+    std::vector<size_t> now = {0};
+    for (size_t k = 1; k < p; ++k)
+        if (later_check && deferred(k))
+            same_bytes[k] = 1;  // as pose 0, until its check says otherwise
+        else
+            now.push_back(k);
+    pool.run(now.size(), [&](size_t i) {
+        const size_t k = now[i];
         try {
             if (k == 0)
                 mesh = first_ascii ? first_ascii->parse() : read_mesh(paths[0]);
@@ -839,11 +954,9 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     // Texture files resolve against each pose's folder: a pose elsewhere is compared whole.
-    if (!mesh.materials.empty()) {
-        const std::filesystem::path folder = std::filesystem::path(paths[0]).parent_path();
+    if (!mesh.materials.empty())
         for (size_t k = 1; k < p; ++k)
-            if (std::filesystem::path(paths[k]).parent_path() != folder) same_bytes[k] = 0;
-    }
+            if (folder(paths[k]) != folder(paths[0])) same_bytes[k] = 0;
     resolve_textures(mesh, paths[0], true);
     const size_t m = mesh.vertex_count();
     const bool first_colors = mesh.has_colors();
@@ -897,7 +1010,11 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     }
     first_faces.reset();
     std::optional<TextDecoder> text_decoder;
-    if (first_ascii) text_decoder = TextDecoder::make(*first_ascii, colors_blend);
+    if (first_ascii) {
+        // Pose 0's texture coordinate text, unless the check still running needs it.
+        if (!later_check) std::string().swap(first_ascii->uvs);
+        text_decoder = TextDecoder::make(first_ascii, colors_blend);
+    }
     first_ascii.reset();
     std::optional<Mesh> first;  // kept when keyframes are read whole from the start
     if ((!decoder && !text_decoder) || !whole.empty()) first = topology_of(mesh);
@@ -909,6 +1026,8 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
     set.streamed_keys = p;
     set.streamed_checked_whole = whole.size();
     set.streamed_colors_blend = colors_blend;
+    set.later_check = std::move(later_check);
+    set.streamed_checked_later = set.later_check ? checked_later : 0;
     set.source = std::make_shared<FileKeySource>(paths, std::move(first), m, set.split_sources,
                                                  set.streamed_colors_blend, std::move(decoder),
                                                  std::move(text_decoder), std::move(stamps));

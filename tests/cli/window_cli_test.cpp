@@ -259,6 +259,10 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
             nlohmann::json j =
                 run_json({"bake", in, "-o", to + "/f_%04d.ply", "--frames", frames, "--json"});
             EXPECT_EQ(j["keyframe_window"]["checked_whole"], 0) << in;
+            // The slice's text poses it does not read are checked while it bakes.
+            EXPECT_EQ(j["keyframe_window"]["checked_while_baking"],
+                      in != binary && std::string(frames) == "30:40" ? 6 : 0)
+                << in << " " << frames;
             dirs.push_back(to);
         }
         ASSERT_GE(file_count(dirs[0]), 10u);
@@ -309,14 +313,43 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
             EXPECT_NE(r.err.find(pose + ": "), std::string::npos) << r.err;
             EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
             EXPECT_FALSE(fs::exists(to));
+            // A slice that never reads the pose, which its check finds while the slice bakes
+            // (held frames and all): the same error, no frame, no temporary.
+            const std::string frames = out + "/bad_slice";
+            RunResult slice = run_keybake(
+                {"bake", in, "-o", frames + "/f_%04d.ply", "--frames", "30:40", "--threads", "2"});
+            EXPECT_EQ(slice.code, 2) << pose << ": " << slice.err;
+            EXPECT_EQ(slice.err, r.err);
+            EXPECT_EQ(file_count(frames), 0u) << pose;
+            // With -n and a frame already there, an error the slice meets before that check
+            // ends: still the pose's error, as a whole run gives it, and the frame kept.
+            write_file(frames + "/f_0030.ply", "kept");
+            RunResult kept =
+                run_keybake({"bake", in, "-o", frames + "/f_%04d.ply", "--frames", "30:40", "-n"});
+            EXPECT_EQ(kept.code, 2) << pose << ": " << kept.err;
+            EXPECT_EQ(kept.err, r.err);
+            EXPECT_EQ(read_file(frames + "/f_0030.ply"), "kept");
+            fs::remove(frames + "/f_0030.ply");
         }
         write_file(pose, spaced);  // the same faces, written otherwise: read whole, and bakes
         RunResult r = run_keybake({"bake", in, "-o", out + "/blank.glb", "-q"});
         EXPECT_EQ(r.code, 0) << r.err;
         EXPECT_TRUE(buffers(read_file(out + "/blank.glb")) == buffers(glbs[0])) << pose;
+        // So does a slice, its check done again before its first frame: the same frames.
+        const std::string blank = out + "/blank_slice";
+        nlohmann::json j = run_json(
+            {"bake", in, "-o", blank + "/f_%04d.ply", "--frames", "30:40", "--json", "-q"});
+        EXPECT_EQ(j["keyframe_window"]["checked_while_baking"], 0) << pose;
+        EXPECT_EQ(j["keyframe_window"]["checked_whole"], 1) << pose;
+        ASSERT_EQ(file_count(blank), 10u) << pose;
+        for (const auto& entry : fs::directory_iterator(blank))
+            EXPECT_TRUE(
+                read_file(entry.path().string()) ==
+                read_file(out + "/window_text_bin30:40/" + entry.path().filename().string()))
+                << pose << " " << entry.path();
         write_file(pose, text);
     }
-    for (const auto& entry : fs::directory_iterator(out))  // no temporary left behind
+    for (const auto& entry : fs::recursive_directory_iterator(out))  // no temporary left
         EXPECT_EQ(entry.path().filename().string().find("kbtmp"), std::string::npos)
             << entry.path();
 }
