@@ -24,6 +24,8 @@
 
 namespace kb {
 
+namespace fs = std::filesystem;
+
 namespace {
 
 // --dry-run: what a run would read and write, writing nothing; prints it unless `json` (the
@@ -295,12 +297,20 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
     }
     // A slice into a sink that holds its commits checks the poses it never reads while it
     // bakes; when one of them is not as pose 0, or the run fails before that check ends and
-    // it then finds one, the run is done again as a whole run is: every pose checked first.
+    // it then finds one, the run is done again as a whole run is: every pose checked first
+    // (the folders its frames made, left empty, removed before).
+    std::error_code ec;
+    const fs::path folder = fs::absolute(fs::path(s.output), ec).parent_path();
+    fs::path existing = folder;
+    while (!existing.empty() && !fs::exists(existing) && existing != existing.parent_path())
+        existing = existing.parent_path();
     for (bool check_later = !given_poses && !s.dry_run;; check_later = false) {
         try {
             return bake_once(s, given_poses, run_hooks, start, pool, plan, device, notes,
                              check_later);
         } catch (const CheckAgain&) {
+            for (fs::path d = folder; d != existing && d != d.parent_path() && fs::remove(d, ec);)
+                d = d.parent_path();
         }
     }
 }

@@ -314,22 +314,25 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
             EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
             EXPECT_FALSE(fs::exists(to));
             // A slice that never reads the pose, which its check finds while the slice bakes
-            // (held frames and all): the same error, no frame, no temporary.
-            const std::string frames = out + "/bad_slice";
+            // (held frames and all): the same error, no frame, no temporary, and not the
+            // folders its frames made either.
+            const std::string frames = out + "/bad_slice/frames";
             RunResult slice = run_keybake(
                 {"bake", in, "-o", frames + "/f_%04d.ply", "--frames", "30:40", "--threads", "2"});
             EXPECT_EQ(slice.code, 2) << pose << ": " << slice.err;
             EXPECT_EQ(slice.err, r.err);
-            EXPECT_EQ(file_count(frames), 0u) << pose;
+            EXPECT_FALSE(fs::exists(out + "/bad_slice")) << pose;
             // With -n and a frame already there, an error the slice meets before that check
             // ends: still the pose's error, as a whole run gives it, and the frame kept.
+            fs::create_directories(frames);
             write_file(frames + "/f_0030.ply", "kept");
             RunResult kept =
                 run_keybake({"bake", in, "-o", frames + "/f_%04d.ply", "--frames", "30:40", "-n"});
             EXPECT_EQ(kept.code, 2) << pose << ": " << kept.err;
             EXPECT_EQ(kept.err, r.err);
             EXPECT_EQ(read_file(frames + "/f_0030.ply"), "kept");
-            fs::remove(frames + "/f_0030.ply");
+            EXPECT_EQ(file_count(frames), 1u);
+            fs::remove_all(out + "/bad_slice");
         }
         write_file(pose, spaced);  // the same faces, written otherwise: read whole, and bakes
         RunResult r = run_keybake({"bake", in, "-o", out + "/blank.glb", "-q"});
