@@ -24,8 +24,6 @@
 
 namespace kb {
 
-namespace fs = std::filesystem;
-
 namespace {
 
 // --dry-run: what a run would read and write, writing nothing; prints it unless `json` (the
@@ -268,7 +266,10 @@ nlohmann::json bake_once(const BakeFlags& s, PoseSet* given_poses, const RunHook
     } catch (const Interrupted&) {
         throw;
     } catch (...) {
-        if (poses.later_check && !poses.later_check->settle()) throw CheckAgain{};
+        // Stopped meanwhile: the error as it is (the check is not finished for it).
+        if (poses.later_check && !poses.later_check->settle(run_hooks.cancel) &&
+            !(run_hooks.cancel && run_hooks.cancel->load()))
+            throw CheckAgain{};
         throw;
     }
 }
@@ -297,20 +298,12 @@ nlohmann::json run_bake(const BakeFlags& s, PoseSet* given_poses, const RunHooks
     }
     // A slice into a sink that holds its commits checks the poses it never reads while it
     // bakes; when one of them is not as pose 0, or the run fails before that check ends and
-    // it then finds one, the run is done again as a whole run is: every pose checked first
-    // (the folders its frames made, left empty, removed before).
-    std::error_code ec;
-    const fs::path folder = fs::absolute(fs::path(s.output), ec).parent_path();
-    fs::path existing = folder;
-    while (!existing.empty() && !fs::exists(existing) && existing != existing.parent_path())
-        existing = existing.parent_path();
+    // it then finds one, the run is done again as a whole run is: every pose checked first.
     for (bool check_later = !given_poses && !s.dry_run;; check_later = false) {
         try {
             return bake_once(s, given_poses, run_hooks, start, pool, plan, device, notes,
                              check_later);
         } catch (const CheckAgain&) {
-            for (fs::path d = folder; d != existing && d != d.parent_path() && fs::remove(d, ec);)
-                d = d.parent_path();
         }
     }
 }

@@ -37,8 +37,9 @@ public:
     // True once wait() would not block.
     virtual bool done() const = 0;
     // Blocks until every pose is checked (or a difference is found, or abandon()): true when
-    // each had pose 0's bytes. From any thread.
-    virtual bool wait() const = 0;
+    // each had pose 0's bytes. From any thread. A non-zero `cancel` (polled) ends the wait
+    // at once, with false.
+    virtual bool wait(const std::atomic<int>* cancel = nullptr) const = 0;
     // wait(), checking the poses left on the threads of the pool the load ran on too: only
     // from the thread that ran the load, while that pool is idle. A non-zero `cancel` stops
     // it as abandon() does (then false).

@@ -419,6 +419,17 @@ public:
         for (Commit& c : committing_)
             if (c.done.valid()) c.done.wait();  // never unlink under a running fsync
         committer_.reset();
+        // The folders made for frames held while the poses' check ran, when it failed (or the
+        // run stopped): none of those frames was kept (their temporaries go first), so the
+        // folders go too, when empty.
+        if (!made_.empty() && !later_->wait()) {
+            committing_.clear();
+            std::sort(made_.begin(), made_.end(), [](const auto& a, const auto& b) {
+                return a.native().size() > b.native().size();
+            });
+            std::error_code ec;
+            for (const std::filesystem::path& d : made_) std::filesystem::remove(d, ec);
+        }
     }
 
     // The fsync + rename of a written frame runs on a commit thread while the next frames are
@@ -429,7 +440,12 @@ public:
     void write_frame(const Frame& frame) override {
         if (!pattern_ && frames_++ > 0)
             throw InputError(path_ + ": one file takes one frame (use a frame field, frame_%04d)");
-        auto file = std::make_unique<AtomicFile>(pattern_ ? pattern_->format(frame.index) : path_);
+        const std::string path = pattern_ ? pattern_->format(frame.index) : path_;
+        if (later_) {
+            if (later_->done() && !later_->wait()) throw LaterCheckFailed();  // nothing to keep
+            note_folders(path);
+        }
+        auto file = std::make_unique<AtomicFile>(path);
         encoder_->write(*file, frame.positions, frame.colors);
         file->flush_and_release();
         file->start_writeback();
@@ -438,8 +454,10 @@ public:
         AtomicFile* f = file.get();
         std::function<void()> checked;
         if (later_)
-            checked = [later = later_] {
-                if (!later->wait()) throw LaterCheckFailed();
+            checked = [later = later_, cancel = cancel_] {
+                if (later->wait(cancel)) return;
+                if (cancel && cancel->load()) throw Cancelled{cancel->load()};
+                throw LaterCheckFailed();
             };
         committing_.push_back({std::move(file), committer_->commit(f, std::move(checked))});
     }
@@ -487,6 +505,15 @@ private:
         return name;
     }
 
+    // Notes the folders of `path` that do not exist (AtomicFile is about to make them).
+    void note_folders(const std::string& path) {
+        std::error_code ec;
+        for (std::filesystem::path d = std::filesystem::path(path).parent_path();
+             !d.empty() && d != d.parent_path() && !std::filesystem::exists(d, ec);
+             d = d.parent_path())
+            made_.push_back(d);
+    }
+
     // Waits for the poses' later check, if any, helping it: throws Cancelled when the run is
     // stopped meanwhile, LaterCheckFailed when the check fails.
     void settle() {
@@ -531,6 +558,7 @@ private:
     std::vector<std::string> outputs_;
     std::shared_ptr<LaterCheck> later_;  // the poses' check still running, or null
     const std::atomic<int>* cancel_ = nullptr;
+    std::vector<std::filesystem::path> made_;  // folders made while it ran
 };
 
 class Pc2Writer final : public FrameSink {

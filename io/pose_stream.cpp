@@ -8,6 +8,7 @@
 #include <bit>
 #include <cfloat>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
@@ -835,14 +836,17 @@ public:
         std::lock_guard<std::mutex> lock(mutex_);
         return settled();
     }
-    bool wait() const override {
+    bool wait(const std::atomic<int>* cancel) const override {
         std::unique_lock<std::mutex> lock(mutex_);
-        changed_.wait(lock, [this] { return settled(); });
+        while (!settled()) {
+            if (cancel && cancel->load()) return false;
+            changed_.wait_for(lock, std::chrono::milliseconds(10));
+        }
         return !differs_ && !stopped_;
     }
     bool settle(const std::atomic<int>* cancel) override {
         pool_.run(size_t(pool_.thread_count()), [this, cancel](size_t) { work(cancel); });
-        return wait();
+        return wait(cancel);
     }
     void abandon() override {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -892,13 +896,37 @@ private:
 
 }  // namespace
 
+namespace {
+
+PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
+                      std::vector<std::string>& warnings, const std::vector<bool>& later);
+
+}  // namespace
+
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings) {
-    return load_slice_poses(paths, pool, warnings, {});
+    return load_streamed(paths, pool, warnings, {});
 }
 
 PoseSet load_slice_poses(const std::vector<std::string>& paths, ThreadPool& pool,
                          std::vector<std::string>& warnings, const std::vector<bool>& later) {
+    if (std::find(later.begin(), later.end(), true) == later.end())
+        return load_streamed(paths, pool, warnings, {});
+    const size_t warned = warnings.size();
+    try {
+        return load_streamed(paths, pool, warnings, later);
+    } catch (...) {
+        // A pose checked now differs: one checked later may come first in order, and the
+        // error is the first one's, as for a whole run. Every pose checked now, then.
+        warnings.resize(warned);
+        return load_streamed(paths, pool, warnings, {});
+    }
+}
+
+namespace {
+
+PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
+                      std::vector<std::string>& warnings, const std::vector<bool>& later) {
     if (paths.empty()) throw InputError("no poses");
     const size_t p = paths.size();
     // Pose 0's face bytes (read, not parsed), then on the pool: pose 0 parsed (task 0) while
@@ -1033,5 +1061,7 @@ PoseSet load_slice_poses(const std::vector<std::string>& paths, ThreadPool& pool
                                                  std::move(text_decoder), std::move(stamps));
     return set;
 }
+
+}  // namespace
 
 }  // namespace kb

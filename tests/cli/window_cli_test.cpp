@@ -351,6 +351,23 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
                 read_file(out + "/window_text_bin30:40/" + entry.path().filename().string()))
                 << pose << " " << entry.path();
         write_file(pose, text);
+        // Two poses cut short, one the slice reads (p_005) and one it does not (p_002): the
+        // error is the first one's, as a whole run gives it.
+        const std::string ext = in == ply ? ".ply" : ".off";
+        const std::string p2 = in + "/p_002" + ext, p5 = in + "/p_005" + ext;
+        const std::string t2 = read_file(p2), t5 = read_file(p5);
+        write_file(p2, t2.substr(0, t2.find('\n', t2.size() / 3)));
+        write_file(p5, t5.substr(0, t5.find('\n', t5.size() / 3)));
+        RunResult whole = run_keybake({"bake", in, "-o", out + "/two/f_%04d.ply"});
+        EXPECT_EQ(whole.code, 2) << whole.err;
+        EXPECT_NE(whole.err.find(p2 + ": "), std::string::npos) << whole.err;
+        RunResult two =
+            run_keybake({"bake", in, "-o", out + "/two/f_%04d.ply", "--frames", "30:40"});
+        EXPECT_EQ(two.code, 2) << two.err;
+        EXPECT_EQ(two.err, whole.err);
+        EXPECT_FALSE(fs::exists(out + "/two"));
+        write_file(p2, t2);
+        write_file(p5, t5);
     }
     for (const auto& entry : fs::recursive_directory_iterator(out))  // no temporary left
         EXPECT_EQ(entry.path().filename().string().find("kbtmp"), std::string::npos)
