@@ -71,7 +71,8 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
 // The same, for a bake that never reads the poses marked in `later` (a slice's): when pose 0
 // and they are text poses in one folder, they are compared with pose 0's text while the bake
 // runs instead (the set's later_check), as if they matched; a sink commits nothing until that
-// check says so (FrameSink::holds_commits).
+// check says so (FrameSink::holds_commits). When a pose checked now differs, the poses are
+// loaded again, every one checked now, so that the error is the first differing pose's.
 PoseSet load_slice_poses(const std::vector<std::string>& paths, ThreadPool& pool,
                          std::vector<std::string>& warnings, const std::vector<bool>& later);
 
