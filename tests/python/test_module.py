@@ -290,8 +290,8 @@ INTERRUPT = textwrap.dedent("""
     from conftest import tube
     positions, faces, _, _ = tube(rings=300, around=200, poses=5)  # 60k vertices
     poses = keybake.Poses.from_arrays(positions, faces)
-    out = sys.argv[1]
-    threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    out, delay = sys.argv[1], float(sys.argv[3])
+    threading.Timer(delay, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
     start = time.monotonic()
     try:
         if sys.argv[2] == "write":
@@ -300,7 +300,7 @@ INTERRUPT = textwrap.dedent("""
             keybake.bake(poses, fps=800)                            # 641 frames, 460 MB
         print("finished")
     except KeyboardInterrupt:
-        print("interrupted %.3f" % (time.monotonic() - start - 0.5))
+        print("interrupted %.3f" % (time.monotonic() - start - delay))
 """)
 
 
@@ -312,8 +312,11 @@ def test_ctrl_c_raises_keyboard_interrupt_and_leaves_no_partial_file(tmp_path, c
     out.mkdir()
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
         [os.path.dirname(__file__), os.environ.get("PYTHONPATH", "")]))
-    r = subprocess.run([sys.executable, str(script), str(out), call], capture_output=True,
-                       text=True, env=env, timeout=120)
+    # The signal half a second into writing 2401 files, but 20 ms into the in-memory bake,
+    # which can take under 0.1 s on a fast machine.
+    delay = "0.5" if call == "write" else "0.02"
+    r = subprocess.run([sys.executable, str(script), str(out), call, delay],
+                       capture_output=True, text=True, env=env, timeout=120)
     assert r.returncode == 0, r.stderr
     words = r.stdout.split()
     assert words[0] == "interrupted", r.stdout
