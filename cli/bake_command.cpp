@@ -66,6 +66,24 @@ nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline
     return j;
 }
 
+// The frames of this run: --time's one (checked against the keyframe times), or --frames'.
+FrameRange run_frames(const BakeFlags& s, const Timeline& timeline) {
+    if (std::isnan(s.time)) return frame_range_for(s.timing, timeline.frame_count());
+    check_key_time("--time", s.time, timeline);
+    return {0, 1};
+}
+
+// The bake loop's context for them: with --time, its one frame is the pose at that time.
+BakeContext run_context(const PoseSet& poses, const BakeFlags& s, const Timeline& timeline,
+                        Scheme scheme, FrameRange range) {
+    BakeContext context{poses, timeline, scheme, range};
+    if (!std::isnan(s.time))
+        context.frame_at = [&s, &timeline, scheme](int64_t) -> FrameWeights {
+            return {s.time, scheme_weights(scheme, timeline.key_times, s.time)};
+        };
+    return context;
+}
+
 // The poses no frame of this run weighs (a slice's, --time's), whose check may go on while
 // it bakes; empty when it weighs every pose, or when its timing does not read (the run says
 // why, after the poses).
@@ -73,19 +91,12 @@ std::vector<bool> unread_poses(const BakeFlags& s, Scheme scheme, size_t keys) {
     if (keys < 3) return {};
     try {
         const Timeline timeline = timeline_for(s.timing, keys);
-        const bool at_time = !std::isnan(s.time);
-        if (at_time) check_key_time("--time", s.time, timeline);
-        const FrameRange range =
-            at_time ? FrameRange{0, 1} : frame_range_for(s.timing, timeline.frame_count());
-        if (range.count() == timeline.frame_count() && !at_time) return {};
+        const FrameRange range = run_frames(s, timeline);
+        if (range.count() == timeline.frame_count() && std::isnan(s.time)) return {};
         const PoseSet none;
-        BakeContext context{none, timeline, scheme, range};
-        if (at_time)
-            context.frame_at = [&](int64_t) -> FrameWeights {
-                return {s.time, scheme_weights(scheme, timeline.key_times, s.time)};
-            };
         std::vector<bool> unread(keys);
-        const std::vector<KeyUse> uses = key_uses(context, keys);
+        const std::vector<KeyUse> uses =
+            key_uses(run_context(none, s, timeline, scheme, range), keys);
         for (size_t k = 0; k < keys; ++k) unread[k] = uses[k].first < 0;
         return unread;
     } catch (const InputError&) {
@@ -112,9 +123,7 @@ nlohmann::json bake_checked(const BakeFlags& s, PoseSet& poses, const RunHooks& 
                          " (keybake render draws a single pose)");
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
     const bool at_time = !std::isnan(s.time);  // --time: one frame at that time
-    if (at_time) check_key_time("--time", s.time, timeline);
-    FrameRange range =
-        at_time ? FrameRange{0, 1} : frame_range_for(s.timing, timeline.frame_count());
+    FrameRange range = run_frames(s, timeline);
     check_one_frame_per_file(*plan.format, s.output, plan.sink.pattern, range.count(),
                              "or --frames F, or --time T, for one frame");
     if (plan.sink.pattern) check_frame_field_fits(*plan.sink.pattern, range.last - 1, s.output);
@@ -154,11 +163,7 @@ nlohmann::json bake_checked(const BakeFlags& s, PoseSet& poses, const RunHooks& 
 
     BakeTimings timings;
     try {
-        BakeContext context{poses, timeline, scheme, range};
-        if (at_time)
-            context.frame_at = [&](int64_t) -> FrameWeights {
-                return {s.time, scheme_weights(scheme, timeline.key_times, s.time)};
-            };
+        BakeContext context = run_context(poses, s, timeline, scheme, range);
         context.cancel = run_hooks.cancel;
         if (s.skip_existing) context.skip = [&](int64_t f) { return existing.count(f) > 0; };
         timings = bake(context, *backend, *sink, hooks);

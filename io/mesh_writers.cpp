@@ -441,16 +441,16 @@ public:
         if (!pattern_ && frames_++ > 0)
             throw InputError(path_ + ": one file takes one frame (use a frame field, frame_%04d)");
         const std::string path = pattern_ ? pattern_->format(frame.index) : path_;
-        if (later_) {
-            if (later_->done() && !later_->wait()) throw LaterCheckFailed();  // nothing to keep
-            note_folders(path);
+        if (later_ && later_->done()) {
+            if (!later_->wait()) throw LaterCheckFailed();  // nothing to keep
+            later_.reset(), made_.clear();  // passed: the frames from here on as without it
         }
+        if (later_) note_folders(path);
         auto file = std::make_unique<AtomicFile>(path);
         encoder_->write(*file, frame.positions, frame.colors);
         file->flush_and_release();
         file->start_writeback();
-        if (committing_.size() >= (later_ && !later_->done() ? kHeld : kInFlight))
-            wait_for_oldest();
+        if (committing_.size() >= (later_ ? kHeld : kInFlight)) wait_for_oldest();
         AtomicFile* f = file.get();
         std::function<void()> checked;
         if (later_)
