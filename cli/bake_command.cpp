@@ -258,12 +258,12 @@ nlohmann::json bake_once(const BakeFlags& s, PoseSet* given_poses, const RunHook
         std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
         if (plan.format->companion) own.push_back(plan.format->companion(s.output));
         const std::vector<std::string> paths = input_paths(s.inputs, s.ext, own);
-        std::vector<bool> later;
-        if (check_later && sink->holds_commits()) later = unread_poses(s, scheme, paths.size());
+        std::vector<bool> unread;
+        if (check_later) unread = unread_poses(s, scheme, paths.size());
         // Streamed: outputs made of blended frames read the keyframes as the window needs
         // them (core/key_window.h); glTF reads each once as it writes its morph target
         // (twice with --compress), a batch on the pool at a time.
-        read = load_slice_poses(paths, pool, warnings, later);
+        read = load_slice_poses(paths, pool, warnings, unread, sink && sink->holds_commits());
     }
     PoseSet& poses = given_poses ? *given_poses : read;
     try {

@@ -478,9 +478,11 @@ std::optional<Walked> walk_vertex_lines(int fd, uint64_t size, const VertexLines
 // vertex lines of plain numbers with pose 0's texture coordinate text, and pose 0's tail
 // byte for byte: its counts, faces, texture coordinates, materials and colour properties
 // are pose 0's, and every vertex value reads (its positions are read when it enters the
-// window).
+// window, and only they, when the file is as `stamp` says it was checked). With
+// Check::tokens, for a pose no frame reads, its vertex lines need only be vertex records to
+// its reader (the declared number of tokens), whatever their values: `stamp` is left unset.
 bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
-                     std::optional<FileStamp>& stamp) {
+                     std::optional<FileStamp>& stamp, Check check = Check::values) {
     if (lower_extension(path) != first.extension) return false;
     Fd file(path);
     if (!file.size) return false;
@@ -489,10 +491,11 @@ bool same_ascii_pose(const std::string& path, const AsciiFirst& first,
     std::optional<Walked> walked =
         walk_vertex_lines(file.fd, size, first.lines,
                           [&](const char* from, const char* end, uint64_t want, uint64_t& taken) {
-                              return take_vertex_lines(from, end, want, first.lines, uv, taken);
+                              return take_vertex_lines(from, end, want, first.lines, uv, taken,
+                                                       Blocks::fastest, check);
                           });
     if (!walked || !uv.complete() || !same_tail(file.fd, size, *walked, first.tail)) return false;
-    stamp = file.stamp_if_unchanged();
+    if (check == Check::values) stamp = file.stamp_if_unchanged();
     return true;
 }
 
@@ -872,7 +875,7 @@ private:
             bool same = false;
             try {
                 std::optional<FileStamp> stamp;
-                same = same_ascii_pose(path, *first_, stamp);
+                same = same_ascii_pose(path, *first_, stamp, Check::tokens);
             } catch (...) {
             }
             lock.lock();
@@ -899,34 +902,38 @@ private:
 namespace {
 
 PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
-                      std::vector<std::string>& warnings, const std::vector<bool>& later);
+                      std::vector<std::string>& warnings, const std::vector<bool>& unread,
+                      bool defer);
 
 }  // namespace
 
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings) {
-    return load_streamed(paths, pool, warnings, {});
+    return load_streamed(paths, pool, warnings, {}, false);
 }
 
 PoseSet load_slice_poses(const std::vector<std::string>& paths, ThreadPool& pool,
-                         std::vector<std::string>& warnings, const std::vector<bool>& later) {
-    if (std::find(later.begin(), later.end(), true) == later.end())
-        return load_streamed(paths, pool, warnings, {});
+                         std::vector<std::string>& warnings, const std::vector<bool>& unread,
+                         bool defer) {
+    if (std::find(unread.begin(), unread.end(), true) == unread.end())
+        return load_streamed(paths, pool, warnings, {}, false);
     const size_t warned = warnings.size();
     try {
-        return load_streamed(paths, pool, warnings, later);
+        return load_streamed(paths, pool, warnings, unread, defer);
     } catch (...) {
-        // A pose checked now differs: one checked later may come first in order, and the
-        // error is the first one's, as for a whole run. Every pose checked now, then.
+        // A pose differs: one checked later, or whose values do not read, may come first in
+        // order, and the error is the first one's, as for a whole run. Every pose checked
+        // now and whole, then.
         warnings.resize(warned);
-        return load_streamed(paths, pool, warnings, {});
+        return load_streamed(paths, pool, warnings, {}, false);
     }
 }
 
 namespace {
 
 PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
-                      std::vector<std::string>& warnings, const std::vector<bool>& later) {
+                      std::vector<std::string>& warnings, const std::vector<bool>& unread,
+                      bool defer) {
     if (paths.empty()) throw InputError("no poses");
     const size_t p = paths.size();
     // Pose 0's face bytes (read, not parsed), then on the pool: pose 0 parsed (task 0) while
@@ -945,8 +952,9 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     const auto folder = [](const std::string& path) {
         return std::filesystem::path(path).parent_path();
     };
+    const auto never_read = [&](size_t k) { return k < unread.size() && unread[k]; };
     const auto deferred = [&](size_t k) {
-        return first_ascii && k < later.size() && later[k] && folder(paths[k]) == folder(paths[0]);
+        return defer && first_ascii && never_read(k) && folder(paths[k]) == folder(paths[0]);
     };
     std::vector<std::string> later_paths;
     for (size_t k = 1; k < p; ++k)
@@ -974,7 +982,8 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
             else
                 same_bytes[k] =
                     (first_faces && same_face_bytes(paths[k], *first_faces, stamps[k])) ||
-                    (first_ascii && same_ascii_pose(paths[k], *first_ascii, stamps[k]));
+                    (first_ascii && same_ascii_pose(paths[k], *first_ascii, stamps[k],
+                                                    never_read(k) ? Check::tokens : Check::values));
         } catch (...) {
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }

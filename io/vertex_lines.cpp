@@ -208,6 +208,7 @@ template <bool uv_tokens>
 // The bytes of one 64-byte block by class, bit i for byte i.
 struct Classes {
     uint64_t digit = 0, minus = 0, dot = 0, blank = 0, cr = 0, nl = 0;
+    uint64_t odd = 0;  // Check::tokens only: a control byte other than those, or a '#'
 };
 
 inline Classes classify_sse2(const char* q) {
@@ -264,6 +265,56 @@ inline Classes classify_sse2(const char* q) {
     return c;
 }
 
+// The classes Check::tokens needs (blank, cr, nl, odd), with SSE2, AVX2 or AVX-512. A byte
+// the reader would take as a blank but these do not ('\v', '\f'), or that starts an OFF
+// comment, is odd: its line is taken a token at a time.
+inline Classes classify_tokens_sse2(const char* q) {
+    Classes c;
+    uint64_t low = 0;
+    for (int i = 0; i < 4; ++i) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16 * i));
+        auto bits = [i](__m128i m) { return uint64_t(uint16_t(_mm_movemask_epi8(m))) << (16 * i); };
+        // Below 0x20: the minimum with 0x1f is the byte itself.
+        low |= bits(_mm_cmpeq_epi8(_mm_min_epu8(v, _mm_set1_epi8(0x1f)), v));
+        c.blank |= bits(_mm_or_si128(_mm_cmpeq_epi8(v, _mm_set1_epi8(' ')),
+                                     _mm_cmpeq_epi8(v, _mm_set1_epi8('\t'))));
+        c.cr |= bits(_mm_cmpeq_epi8(v, _mm_set1_epi8('\r')));
+        c.nl |= bits(_mm_cmpeq_epi8(v, _mm_set1_epi8('\n')));
+        c.odd |= bits(_mm_cmpeq_epi8(v, _mm_set1_epi8('#')));
+    }
+    c.odd |= low & ~(c.blank | c.cr | c.nl);
+    return c;
+}
+
+[[gnu::target("avx2")]] inline Classes classify_tokens_avx2(const char* q) {
+    Classes c;
+    uint64_t low = 0;
+    for (int i = 0; i < 2; ++i) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 32 * i));
+        const int shift = 32 * i;
+        low |= mask32(shift, _mm256_cmpeq_epi8(_mm256_min_epu8(v, _mm256_set1_epi8(0x1f)), v));
+        c.blank |= mask32(shift, _mm256_or_si256(_mm256_cmpeq_epi8(v, _mm256_set1_epi8(' ')),
+                                                 _mm256_cmpeq_epi8(v, _mm256_set1_epi8('\t'))));
+        c.cr |= mask32(shift, _mm256_cmpeq_epi8(v, _mm256_set1_epi8('\r')));
+        c.nl |= mask32(shift, _mm256_cmpeq_epi8(v, _mm256_set1_epi8('\n')));
+        c.odd |= mask32(shift, _mm256_cmpeq_epi8(v, _mm256_set1_epi8('#')));
+    }
+    c.odd |= low & ~(c.blank | c.cr | c.nl);
+    return c;
+}
+
+[[gnu::target("avx512bw")]] inline Classes classify_tokens_avx512(const char* q) {
+    const __m512i v = _mm512_loadu_si512(q);
+    Classes c;
+    c.blank = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8(' ')) |
+              _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('\t'));
+    c.cr = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('\r'));
+    c.nl = _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('\n'));
+    c.odd = (_mm512_cmplt_epu8_mask(v, _mm512_set1_epi8(0x20)) & ~(c.blank | c.cr | c.nl)) |
+            _mm512_cmpeq_epi8_mask(v, _mm512_set1_epi8('#'));
+    return c;
+}
+
 // Bits [from, to] of a 64-bit mask, 0 <= from <= to <= 63.
 inline uint64_t bit_range(unsigned from, unsigned to) {
     const uint64_t upto = to == 63 ? ~uint64_t(0) : (uint64_t(2) << to) - 1;
@@ -295,7 +346,11 @@ inline unsigned nth_highest(uint64_t mask, size_t n) {
 // only numbers the reader takes (a subset of take_plain_number's); any other line is taken a
 // token at a time, which decides it. The texture coordinates, the last properties, are the
 // line from the first one's token start (the uvs-th last) through the '\n'.
-template <Classes (*classify)(const char*)>
+// With Check::tokens (`classify` one of classify_tokens_*), a token is any run of bytes
+// between blanks and only an odd byte, or a '\r' not before the '\n', is bad: a line with
+// no bad byte and the declared number of tokens is a vertex record to the reader, whatever
+// its values read as.
+template <Classes (*classify)(const char*), Check check>
 inline const char* blockwise(const char* p, const char* end, uint64_t want, const VertexLines& ply,
                              UvText& uv, uint64_t& taken) {
     taken = 0;
@@ -314,25 +369,31 @@ inline const char* blockwise(const char* p, const char* end, uint64_t want, cons
     uint64_t lines = 0;
     for (const char* q = p; q < end; q += 64) {
         const Classes c = classify(q);
-        const uint64_t sep = c.blank | c.nl, token = c.digit | c.minus | c.dot;
         auto before = [](uint64_t mask, uint64_t last) { return (mask << 1) | last; };
-        // A '.' with no digit before it, which then needs one after it.
-        const uint64_t lone_dot = c.dot & before(sep | c.minus, last_sep_minus);
-        // The first byte after each '.' and its digits: the digits after a '.' carry an add
-        // through to the byte after them.
-        const uint64_t after_dot = before(c.dot, last_dot);
-        unsigned long long sum;
-        const bool carry1 = __builtin_uaddll_overflow(after_dot & c.digit, c.digit, &sum);
-        const bool carry2 = __builtin_uaddll_overflow(sum, fraction_carry ? 1 : 0, &sum);
-        fraction_carry = carry1 || carry2;
-        const uint64_t fraction_end = (sum & ~c.digit) | (after_dot & ~c.digit);
-        uint64_t run16 = c.digit;
-        run16 &= run16 >> 1, run16 &= run16 >> 2, run16 &= run16 >> 4, run16 &= run16 >> 8;
-        const uint64_t bad = ~(token | sep | c.cr) | (c.minus & ~before(sep, last_sep)) |
-                             (before(c.minus, last_minus) & ~(c.digit | c.dot)) |
-                             (before(c.cr, last_cr) & ~c.nl) |
-                             (before(lone_dot, last_lone_dot) & ~c.digit) |
-                             (fraction_end & (c.dot | c.minus)) | run16;
+        const uint64_t sep = c.blank | c.nl;
+        uint64_t token, bad, lone_dot = 0;
+        if constexpr (check == Check::tokens) {
+            token = ~(sep | c.cr);
+            bad = c.odd | (before(c.cr, last_cr) & ~c.nl);
+        } else {
+            token = c.digit | c.minus | c.dot;
+            // A '.' with no digit before it, which then needs one after it.
+            lone_dot = c.dot & before(sep | c.minus, last_sep_minus);
+            // The first byte after each '.' and its digits: the digits after a '.' carry an add
+            // through to the byte after them.
+            const uint64_t after_dot = before(c.dot, last_dot);
+            unsigned long long sum;
+            const bool carry1 = __builtin_uaddll_overflow(after_dot & c.digit, c.digit, &sum);
+            const bool carry2 = __builtin_uaddll_overflow(sum, fraction_carry ? 1 : 0, &sum);
+            fraction_carry = carry1 || carry2;
+            const uint64_t fraction_end = (sum & ~c.digit) | (after_dot & ~c.digit);
+            uint64_t run16 = c.digit;
+            run16 &= run16 >> 1, run16 &= run16 >> 2, run16 &= run16 >> 4, run16 &= run16 >> 8;
+            bad = ~(token | sep | c.cr) | (c.minus & ~before(sep, last_sep)) |
+                  (before(c.minus, last_minus) & ~(c.digit | c.dot)) |
+                  (before(c.cr, last_cr) & ~c.nl) | (before(lone_dot, last_lone_dot) & ~c.digit) |
+                  (fraction_end & (c.dot | c.minus)) | run16;
+        }
         const uint64_t starts = token & ~before(token, last_token);
 
         unsigned from = 0;  // the current line's first bit in this block
@@ -381,20 +442,27 @@ inline const char* blockwise(const char* p, const char* end, uint64_t want, cons
 
 // The same walk with AVX-512 (one register a block) or AVX2, and popcnt, on the machines
 // that have them.
+template <Check check>
 [[gnu::target("avx512bw,popcnt"), gnu::flatten]] const char* blockwise_avx512(
     const char* p, const char* end, uint64_t want, const VertexLines& ply, UvText& uv,
     uint64_t& taken) {
-    return blockwise<classify_avx512>(p, end, want, ply, uv, taken);
+    constexpr auto classify = check == Check::tokens ? classify_tokens_avx512 : classify_avx512;
+    return blockwise<classify, check>(p, end, want, ply, uv, taken);
 }
 
+template <Check check>
 [[gnu::target("avx2,popcnt"), gnu::flatten]] const char* blockwise_avx2(
     const char* p, const char* end, uint64_t want, const VertexLines& ply, UvText& uv,
     uint64_t& taken) {
-    return blockwise<classify_avx2>(p, end, want, ply, uv, taken);
+    constexpr auto classify = check == Check::tokens ? classify_tokens_avx2 : classify_avx2;
+    return blockwise<classify, check>(p, end, want, ply, uv, taken);
 }
+
+template <Check check>
 [[gnu::flatten]] const char* blockwise_sse2(const char* p, const char* end, uint64_t want,
                                             const VertexLines& ply, UvText& uv, uint64_t& taken) {
-    return blockwise<classify_sse2>(p, end, want, ply, uv, taken);
+    constexpr auto classify = check == Check::tokens ? classify_tokens_sse2 : classify_sse2;
+    return blockwise<classify, check>(p, end, want, ply, uv, taken);
 }
 
 #endif
@@ -408,10 +476,14 @@ const char* take_vertex_lines_by_token(const char* p, const VertexLines& ply, Uv
 
 const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
                               const VertexLines& ply, UvText& uv, uint64_t& taken,
-                              [[maybe_unused]] Blocks blocks) {
+                              [[maybe_unused]] Blocks blocks, Check check) {
     lines_by_token = 0;
 #if defined(__SSE2__)
-    if (ply.blockwise) {
+    // Check::tokens takes any layout but one whose texture coordinates are not the blockwise
+    // walk's text (pose 0's, collected by Check::values).
+    const bool uvs = std::any_of(ply.props.begin(), ply.props.end(),
+                                 [](const VertexLines::Prop& prop) { return prop.uv; });
+    if (ply.blockwise || (check == Check::tokens && !uvs)) {
         static const int best = __builtin_cpu_supports("popcnt") == 0 ? 0
                                 : __builtin_cpu_supports("avx512bw")  ? 2
                                 : __builtin_cpu_supports("avx2")      ? 1
@@ -419,9 +491,13 @@ const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
         const int use = blocks == Blocks::fastest ? best
                         : blocks == Blocks::avx2  ? std::min(best, 1)
                                                   : 0;
-        return use == 2   ? blockwise_avx512(p, end, count, ply, uv, taken)
-               : use == 1 ? blockwise_avx2(p, end, count, ply, uv, taken)
-                          : blockwise_sse2(p, end, count, ply, uv, taken);
+        if (check == Check::tokens)
+            return use == 2   ? blockwise_avx512<Check::tokens>(p, end, count, ply, uv, taken)
+                   : use == 1 ? blockwise_avx2<Check::tokens>(p, end, count, ply, uv, taken)
+                              : blockwise_sse2<Check::tokens>(p, end, count, ply, uv, taken);
+        return use == 2   ? blockwise_avx512<Check::values>(p, end, count, ply, uv, taken)
+               : use == 1 ? blockwise_avx2<Check::values>(p, end, count, ply, uv, taken)
+                          : blockwise_sse2<Check::values>(p, end, count, ply, uv, taken);
     }
 #endif
     for (taken = 0; taken < count && p < end; ++taken) {
@@ -432,9 +508,9 @@ const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
 }
 
 const char* take_vertex_lines(const char* p, const char* end, const VertexLines& ply, UvText& uv,
-                              Blocks blocks) {
+                              Blocks blocks, Check check) {
     uint64_t taken = 0;
-    p = take_vertex_lines(p, end, ply.vertex_count, ply, uv, taken, blocks);
+    p = take_vertex_lines(p, end, ply.vertex_count, ply, uv, taken, blocks, check);
     return taken == ply.vertex_count ? p : nullptr;
 }
 

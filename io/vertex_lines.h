@@ -105,9 +105,15 @@ private:
 // ends first. The text must be readable for 64 bytes past `end`, and hold a '\0' at `end`.
 // `blocks`: the classifier for a blockwise layout, the fastest this CPU has (AVX-512, AVX2)
 // unless the tests ask for another one (AVX2 at most, or the baseline SSE2).
+// `check`: Check::values takes a line only when the reader reads every value on it;
+// Check::tokens, for a pose whose values are never used, when the reader takes it as one
+// vertex record (the declared number of tokens), whatever its values (what a line must be
+// for the reader to reach the faces where pose 0's are). The texture coordinate text is
+// compared either way.
 enum class Blocks { fastest, avx2, sse2 };
+enum class Check { values, tokens };
 const char* take_vertex_lines(const char* p, const char* end, const VertexLines& ply, UvText& uv,
-                              Blocks blocks = Blocks::fastest);
+                              Blocks blocks = Blocks::fastest, Check check = Check::values);
 
 // The same walk over part of a file: at most `count` lines, none whose '\n' is past `end`
 // (just after a '\n', 64 readable bytes after it; the byte before p a '\n'). Returns where
@@ -115,7 +121,7 @@ const char* take_vertex_lines(const char* p, const char* end, const VertexLines&
 // from there with the next part, it goes on as if the text were whole.
 const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
                               const VertexLines& ply, UvText& uv, uint64_t& taken,
-                              Blocks blocks = Blocks::fastest);
+                              Blocks blocks = Blocks::fastest, Check check = Check::values);
 
 // The same walk a token at a time, for any layout: what take_vertex_lines falls back to
 // for a line its blocks do not settle, and its reference in the tests.

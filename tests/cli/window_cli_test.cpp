@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -193,17 +194,20 @@ TEST(KeyframeWindow, APoseInAnotherLayoutIsComparedByValue) {
     }
 }
 
-// The same poses as binary PLY, ASCII PLY ("%.9g": every float exactly) and STOFF bake the
-// same frames, byte for byte, a slice and a whole run alike: a text keyframe entering the
-// window has its x y z read from its lines by the readers' own number parser.
-TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
+// The 12 poses of a walking 1500-vertex figure with static texture coordinates, written three
+// ways into three folders (`prefix` + _bin, _ply, _off): binary PLY, ASCII PLY ("%.9g") and
+// STOFF (the same lines), p_000 to p_011.
+struct ThreeForms {
+    std::string binary, ply, off;
+};
+ThreeForms write_three_forms(const std::string& prefix) {
     FigureOptions o;
     o.keyframes = 12;
     o.target_vertices = 1500;
     o.motion = FigureOptions::Motion::walk;
     std::vector<Mesh> poses = make_figure_poses(o);
-    const std::string binary = scratch_dir("window_text_bin"), ply = scratch_dir("window_text_ply"),
-                      off = scratch_dir("window_text_off");
+    const std::string binary = scratch_dir(prefix + "_bin"), ply = scratch_dir(prefix + "_ply"),
+                      off = scratch_dir(prefix + "_off");
     char name[32];
     for (size_t k = 0; k < poses.size(); ++k) {
         Mesh& m = poses[k];
@@ -251,6 +255,14 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
         std::snprintf(name, sizeof name, "/p_%03zu.off", k);
         write_file(off + name, b);
     }
+    return {binary, ply, off};
+}
+
+// The same poses as binary PLY, ASCII PLY ("%.9g": every float exactly) and STOFF bake the
+// same frames, byte for byte, a slice and a whole run alike: a text keyframe entering the
+// window has its x y z read from its lines by the readers' own number parser.
+TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
+    const auto [binary, ply, off] = write_three_forms("window_text");
     const std::string out = scratch_dir("window_text_out");
     for (const char* frames : {"0:400", "30:40"}) {
         std::vector<std::string> dirs;
@@ -372,6 +384,84 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
     for (const auto& entry : fs::recursive_directory_iterator(out))  // no temporary left
         EXPECT_EQ(entry.path().filename().string().find("kbtmp"), std::string::npos)
             << entry.path();
+}
+
+// A pose no frame of a slice reads has its topology checked, not its values (what a binary
+// PLY's check always was): with an x that does not read (nan) it is exit 2 naming it for a
+// whole run and for a slice that reads it, while a slice that never reads it bakes the frames
+// it bakes without it (per-frame meshes, checked while baking; PC2, checked first). A vertex
+// line with a value more is no vertex record: exit 2 for that slice too, as the whole run.
+TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
+    const auto [binary, ply, off] = write_three_forms("window_values");
+    const std::string out = scratch_dir("window_values_out");
+    RunResult ref =
+        run_keybake({"bake", binary, "-o", out + "/ref/f_%04d.ply", "--frames", "30:40", "-q"});
+    ASSERT_EQ(ref.code, 0) << ref.err;
+    ASSERT_EQ(file_count(out + "/ref"), 10u);
+    for (const std::string& in : {binary, ply, off}) {
+        const std::string pose = in + (in == off ? "/p_002.off" : "/p_002.ply");
+        const std::string good = read_file(pose);
+        // The first vertex: its x a NaN, or its line's first token "nan".
+        const size_t first =
+            in == off ? good.find('\n', good.find('\n') + 1) + 1 : good.find("end_header\n") + 11;
+        std::string bad = good;
+        if (in == binary) {
+            const float nan = std::numeric_limits<float>::quiet_NaN();
+            std::memcpy(&bad[first], &nan, 4);
+        } else {
+            bad.replace(first, bad.find(' ', first) - first, "nan");
+        }
+        write_file(pose, bad);
+        RunResult whole = run_keybake({"bake", in, "-o", out + "/whole/f_%04d.ply"});
+        EXPECT_EQ(whole.code, 2) << in << ": " << whole.err;
+        EXPECT_NE(whole.err.find(pose + ": "), std::string::npos) << whole.err;
+        // A text pose's values are checked before the first frame when a frame reads it; a
+        // binary pose's when it enters the window (the frames before it are kept).
+        if (in != binary) {
+            EXPECT_EQ(file_count(out + "/whole"), 0u) << in;
+        }
+        RunResult reads =
+            run_keybake({"bake", in, "-o", out + "/reads/f_%04d.ply", "--frames", "0:10"});
+        EXPECT_EQ(reads.code, 2) << in << ": " << reads.err;
+        EXPECT_NE(reads.err.find(pose + ": "), std::string::npos) << reads.err;
+        if (in != binary) {
+            EXPECT_EQ(file_count(out + "/reads"), 0u) << in;
+        }
+        fs::remove_all(out + "/whole");
+        fs::remove_all(out + "/reads");
+        const std::string slice = out + "/slice";
+        nlohmann::json j = run_json(
+            {"bake", in, "-o", slice + "/f_%04d.ply", "--frames", "30:40", "--json", "-q"});
+        EXPECT_EQ(j["keyframe_window"]["checked_whole"], 0) << in;
+        EXPECT_EQ(j["keyframe_window"]["checked_while_baking"], in == binary ? 0 : 6) << in;
+        ASSERT_EQ(file_count(slice), 10u) << in;
+        for (const auto& entry : fs::directory_iterator(slice))
+            EXPECT_TRUE(read_file(entry.path().string()) ==
+                        read_file(out + "/ref/" + entry.path().filename().string()))
+                << in << " " << entry.path();
+        fs::remove_all(slice);
+        RunResult pc2 =
+            run_keybake({"bake", in, "-o", out + "/slice.pc2", "--frames", "30:40", "-q"});
+        EXPECT_EQ(pc2.code, 0) << in << ": " << pc2.err;
+        EXPECT_TRUE(fs::exists(out + "/slice.pc2")) << in;
+        fs::remove(out + "/slice.pc2");
+        if (in != binary) {
+            std::string more = good;
+            more.insert(more.find('\n', first), " 0");
+            write_file(pose, more);
+            RunResult whole_more = run_keybake({"bake", in, "-o", out + "/whole/f_%04d.ply"});
+            EXPECT_EQ(whole_more.code, 2) << in << ": " << whole_more.err;
+            EXPECT_NE(whole_more.err.find(pose + ": "), std::string::npos) << whole_more.err;
+            for (const char* to : {"/more/f_%04d.ply", "/more.pc2"}) {
+                RunResult r = run_keybake({"bake", in, "-o", out + to, "--frames", "30:40"});
+                EXPECT_EQ(r.code, 2) << in << to << ": " << r.err;
+                EXPECT_EQ(r.err, whole_more.err) << in << to;
+            }
+            EXPECT_FALSE(fs::exists(out + "/more")) << in;
+            EXPECT_FALSE(fs::exists(out + "/more.pc2")) << in;
+        }
+        write_file(pose, good);
+    }
 }
 
 // Texture coordinates are static like the faces: a late pose whose UVs differ (binary PLY,

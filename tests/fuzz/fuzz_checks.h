@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -98,13 +99,38 @@ inline std::string check_off(const char* data, size_t size) {
     }
 }
 
+// What io/ply_reader.cpp and io/off_reader.cpp take as `m` vertex records of `n` values
+// each from `body`: a line each, its tokens split by the readers' blanks. The tail, or null;
+// with `uvs`, each line's text from its uvs-th last token through its '\n' appended to
+// `uv_text` (the texture coordinate text of a blockwise layout).
+inline const char* reader_records(const char* body, const char* end, uint64_t m, size_t n,
+                                  size_t uvs = 0, std::string* uv_text = nullptr) {
+    auto blank = [](char c) {
+        return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+    };
+    const char* p = body;
+    for (uint64_t v = 0; v < m; ++v) {
+        const char* nl = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
+        if (!nl) return nullptr;
+        std::vector<const char*> starts;
+        for (const char* q = p; q != nl; ++q)
+            if (!blank(*q) && (q == p || blank(q[-1]))) starts.push_back(q);
+        if (starts.size() != n) return nullptr;
+        if (uv_text && uvs > 0) uv_text->append(starts[n - uvs], nl + 1);
+        p = nl + 1;
+    }
+    return p;
+}
+
 // The vertex-line walks of the topology check (io/vertex_lines.h), on hostile text. Byte 0
 // picks one of five headers (ASCII PLY of floats, with normals and texture coordinates, with
 // uchar colours; STOFF; NOFF), byte 1 the vertex count (1 to 16), the rest is the body. Every
 // blockwise walk (AVX-512, AVX2, SSE2 as the CPU has them) must give the token walk's
 // verdict and tail, texture coordinates collected; compared with what it collected, a walk
-// must accept its own text again. The layouts of the raw input, as a whole file, are taken
-// the same way when it has one.
+// must accept its own text again. Check::tokens: the classifiers agree, what the values
+// take it takes with the same tail (and their texture coordinate text), and what it takes
+// is the readers' records. The layouts of the raw input, as a whole file, are taken the
+// same way when it has one.
 inline std::string check_walks(const std::string& text, size_t size, bool off) {
     std::optional<VertexLines> lines = off ? ascii_off_layout(std::string_view(text.data(), size))
                                            : ascii_ply_layout(std::string_view(text.data(), size));
@@ -125,8 +151,26 @@ inline std::string check_walks(const std::string& text, size_t size, bool off) {
         if (got != by_token)
             return std::string("the ") + what + " walk's verdict differs from the token walk's";
     }
+    const char* tokens = nullptr;
+    for (Blocks blocks : {Blocks::fastest, Blocks::avx2, Blocks::sse2}) {
+        UvText ignore = UvText::ignore();
+        const char* got = take_vertex_lines(body, end, *lines, ignore, blocks, Check::tokens);
+        if (blocks != Blocks::fastest && got != tokens)
+            return "the classifiers' Check::tokens verdicts differ";
+        tokens = got;
+    }
+    if (tokens && reader_records(body, end, lines->vertex_count, lines->props.size()) != tokens)
+        return "Check::tokens took lines that are not the readers' records";
     if (!by_token) return "";
+    if (tokens != by_token) return "Check::tokens does not take what the values take";
     if (uv_blocks != uv_avx2 || uv_blocks != uv_sse2) return "the classifiers collect other text";
+    if (lines->blockwise) {
+        UvText compare = UvText::compare(uv_blocks);
+        if (take_vertex_lines(body, end, *lines, compare, Blocks::fastest, Check::tokens) !=
+                by_token ||
+            !compare.complete())
+            return "Check::tokens does not take the values' texture coordinate text";
+    }
     UvText again = UvText::compare(uv_blocks);
     if (take_vertex_lines(body, end, *lines, again) != by_token || !again.complete())
         return "the blocks do not accept their own text again";

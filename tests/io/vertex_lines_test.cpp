@@ -7,6 +7,7 @@
 
 #include "core/quote.h"
 #include "io/mesh_reader.h"
+#include "tests/fuzz/fuzz_checks.h"
 
 #include <cstdio>
 #include <cstring>
@@ -138,58 +139,73 @@ TEST(VertexLines, ExporterLinesAreTakenByTheBlocks) {
     }
 }
 
-// Lines of three values, each with the verdict io/ply_reader.cpp gives it (the accepted
-// ones parse), one after a
-// block boundary's worth of good lines so that it sits across block boundaries too.
-TEST(VertexLines, EachRuleOfTheBlocksGivesTheReadersVerdict) {
-    const std::string digits30(30, '7');
-    const struct {
-        std::string line;
-        bool ok;
-    } cases[] = {{"1 2 3", true},
-                 {"-1 -2. -.5", true},
-                 {"1\t2\t3 \r", true},
-                 {"  0.25 -0 000.5", true},
-                 {digits30 + ".5 0 0", true},
-                 {"0." + digits30 + digits30 + " 1 1", true},
-                 {"1" + digits30 + ".5 0 0", false},  // 31 digits: 1e30 or more
-                 {"1e5 2E-3 +3", true},
-                 {"1 2", false},
-                 {"1 2 3 4", false},
-                 {"1..2 0 0", false},
-                 {"1.2.3 0 0", false},
-                 {". 0 0", false},
-                 {"- 0 0", false},
-                 {"-. 0 0", false},
-                 {"1- 0 0", false},
-                 {"1-2 0 0", false},
-                 {"--1 0 0", false},
-                 {"1e 0 0", false},
-                 {"1 2\r3", false},
-                 {"1 2 \r 3", false},
-                 {"nan 0 0", false},
-                 {"inf 0 0", false},
-                 {"1 2 3x", false},
-                 {"", false}};
+// A line of three values and the verdict a walk must give it.
+struct LineCase {
+    std::string line;
+    bool ok;
+};
+
+// Each case's line between good ones, after 0 to 69 blanks so that it sits across block
+// boundaries: `check(text, ply, want, what)` with the tail the walk must give (null when the
+// line is refused).
+template <class Check>
+void each_line_shifted(const std::vector<LineCase>& cases, Check&& check) {
     const std::vector<std::string> props = {"x", "y", "z"};
     for (size_t shift = 0; shift < 70; ++shift) {
-        for (const auto& c : cases) {
+        for (const LineCase& c : cases) {
             const std::string pad = std::string(shift, ' ') + "0 0 0\n";
             const std::string lines = pad + c.line + "\n" + pad;
             const Text text(header(props, 3) + lines + "3 0 1 2\n");
             std::optional<VertexLines> ply = ascii_ply_layout(text.bytes);
             ASSERT_TRUE(ply);
-            const Walks w = walk(text, *ply);
             const char* want = c.ok ? text.begin() + ply->header.size() + lines.size() : nullptr;
-            EXPECT_EQ(w.by_token, want) << quoted(c.line) << " shifted " << shift;
-            EXPECT_EQ(w.blocks, want) << quoted(c.line) << " shifted " << shift;
-            EXPECT_EQ(w.sse2, want) << quoted(c.line) << " shifted " << shift;
-            EXPECT_EQ(w.avx2, want) << quoted(c.line) << " shifted " << shift;
-            if (c.ok) {
-                EXPECT_NO_THROW(parse_ply(text.begin(), text.size, "t.ply")) << c.line;
-            }
+            check(text, *ply, want, kb::quoted(c.line) + " shifted " + std::to_string(shift));
         }
     }
+}
+
+// Lines of three values, each with the verdict io/ply_reader.cpp gives it (the accepted
+// ones parse), one after a
+// block boundary's worth of good lines so that it sits across block boundaries too.
+TEST(VertexLines, EachRuleOfTheBlocksGivesTheReadersVerdict) {
+    const std::string digits30(30, '7');
+    const std::vector<LineCase> cases = {
+        {"1 2 3", true},
+        {"-1 -2. -.5", true},
+        {"1\t2\t3 \r", true},
+        {"  0.25 -0 000.5", true},
+        {digits30 + ".5 0 0", true},
+        {"0." + digits30 + digits30 + " 1 1", true},
+        {"1" + digits30 + ".5 0 0", false},  // 31 digits: 1e30 or more
+        {"1e5 2E-3 +3", true},
+        {"1 2", false},
+        {"1 2 3 4", false},
+        {"1..2 0 0", false},
+        {"1.2.3 0 0", false},
+        {". 0 0", false},
+        {"- 0 0", false},
+        {"-. 0 0", false},
+        {"1- 0 0", false},
+        {"1-2 0 0", false},
+        {"--1 0 0", false},
+        {"1e 0 0", false},
+        {"1 2\r3", false},
+        {"1 2 \r 3", false},
+        {"nan 0 0", false},
+        {"inf 0 0", false},
+        {"1 2 3x", false},
+        {"", false}};
+    each_line_shifted(cases, [](const Text& text, const VertexLines& ply, const char* want,
+                                const std::string& what) {
+        const Walks w = walk(text, ply);
+        EXPECT_EQ(w.by_token, want) << what;
+        EXPECT_EQ(w.blocks, want) << what;
+        EXPECT_EQ(w.sse2, want) << what;
+        EXPECT_EQ(w.avx2, want) << what;
+        if (want) {
+            EXPECT_NO_THROW(parse_ply(text.begin(), text.size, "t.ply")) << what;
+        }
+    });
 }
 
 // An edit at a random place: a byte replaced by, or inserted as, one that matters to the
@@ -280,12 +296,14 @@ TEST(VertexLines, TextureCoordinatesAcceptedByTheBlocksAreAcceptedByTokens) {
 }
 
 // The walk in pieces (cut after random newlines, each piece copied to the front of a buffer
-// as the check reads a file) takes the lines the whole walk takes, with the same verdict.
+// as the check reads a file) takes the lines the whole walk takes, with the same verdict,
+// checking values or tokens.
 TEST(VertexLines, PiecewiseWalksEqualTheWholeOne) {
     std::mt19937 rng(17);
     const std::vector<std::string> props = {"x", "y", "z", "s", "t"};
     const size_t m = 400;
-    for (int i = 0; i < 300; ++i) {
+    for (int i = 0; i < 600; ++i) {
+        const Check check = i < 300 ? Check::values : Check::tokens;
         const Style style = Style(i % 3);
         const std::string lines = vertex_lines(m, props.size(), style, rng);
         const std::string base = header(props, m) + lines + "3 0 1 2\n";
@@ -298,7 +316,10 @@ TEST(VertexLines, PiecewiseWalksEqualTheWholeOne) {
             take_vertex_lines(first.begin() + ply->header.size(), first.end(), *ply, collect));
         const std::string s = i % 2 ? edited(base, ply->header.size(), rng) : base;
         const Text text(s);
-        const Walks whole = walk(text, *ply, &uvs, nullptr);
+        UvText whole_uv = UvText::compare(uvs);
+        const char* whole = take_vertex_lines(text.begin() + ply->header.size(), text.end(), *ply,
+                                              whole_uv, Blocks::fastest, check);
+        if (whole && !whole_uv.complete()) whole = nullptr;
 
         UvText uv = UvText::compare(uvs);
         std::string buffer(1 + 64 + s.size() + 64, '\0');
@@ -314,8 +335,8 @@ TEST(VertexLines, PiecewiseWalksEqualTheWholeOne) {
             std::memcpy(&buffer[1], s.data() + pos, cut - pos);
             std::memset(&buffer[1 + cut - pos], 0, 64);
             uint64_t n = 0;
-            const char* stop =
-                take_vertex_lines(&buffer[1], &buffer[1] + (cut - pos), m - taken, *ply, uv, n);
+            const char* stop = take_vertex_lines(&buffer[1], &buffer[1] + (cut - pos), m - taken,
+                                                 *ply, uv, n, Blocks::fastest, check);
             if (!stop) {
                 failed = true;
                 break;
@@ -325,9 +346,9 @@ TEST(VertexLines, PiecewiseWalksEqualTheWholeOne) {
             if (cut == s.size() && taken < m) failed = true;  // the text ended first
         }
         const bool ok = !failed && taken == m && uv.complete();
-        ASSERT_EQ(ok, whole.blocks != nullptr) << "text " << i;
+        ASSERT_EQ(ok, whole != nullptr) << "text " << i;
         if (ok) {
-            EXPECT_EQ(pos, size_t(whole.blocks - text.begin())) << "text " << i;
+            EXPECT_EQ(pos, size_t(whole - text.begin())) << "text " << i;
         }
     }
 }
@@ -348,6 +369,115 @@ TEST(VertexLines, IntegerPropertiesGoTokenByToken) {
     EXPECT_EQ(take_vertex_lines(text.begin() + two->header.size(), text.end(), *two, uv), nullptr)
         << "256 does not fit uchar";
     EXPECT_EQ(vertex_lines_by_token(), 2u);
+}
+
+// Check::tokens over `text` (header included) with each classifier, texture coordinates
+// compared with `uvs` when given: the tails, or null, fastest, AVX2 and SSE2.
+struct TokenWalks {
+    const char* fastest;
+    const char* avx2;
+    const char* sse2;
+};
+TokenWalks token_walks(const Text& text, const VertexLines& ply, const std::string* uvs = nullptr) {
+    const char* body = text.begin() + ply.header.size();
+    TokenWalks w;
+    const char** to[3] = {&w.fastest, &w.avx2, &w.sse2};
+    const Blocks blocks[3] = {Blocks::fastest, Blocks::avx2, Blocks::sse2};
+    for (int i = 0; i < 3; ++i) {
+        UvText uv = uvs ? UvText::compare(*uvs) : UvText::ignore();
+        const char* tail = take_vertex_lines(body, text.end(), ply, uv, blocks[i], Check::tokens);
+        *to[i] = tail && uv.complete() ? tail : nullptr;
+    }
+    return w;
+}
+
+// Check::tokens, for a pose whose values are never used, takes a line when the reader takes
+// it as one vertex record: its values may be anything but blanks, not its count; a byte the
+// reader splits on that the blocks do not ('\v'), an OFF comment's '#' or a '\r' inside a line
+// send it a token at a time, which decides by values.
+TEST(VertexLines, TokensTakeLinesOfTheirCountWhateverTheirValues) {
+    const std::vector<LineCase> cases = {
+        {"1 2 3", true},          {"nan 0 0", true},   {"inf -inf 1e999", true},
+        {"abc x 1.2.3", true},    {"--1 0 0\r", true}, {"\xff\xfe 0 0", true},
+        {"  1\t2 \t3 \t ", true}, {"1 2", false},      {"1 2 3 4", false},
+        {"1 2 3 #", false},       {"# 1 2 3", false},  {"1 2\r3", false},
+        {"1\v2 3", false},        {"1\f2 3", false},   {"", false}};
+    each_line_shifted(cases, [](const Text& text, const VertexLines& ply, const char* want,
+                                const std::string& what) {
+        const TokenWalks w = token_walks(text, ply);
+        EXPECT_EQ(w.fastest, want) << what;
+        EXPECT_EQ(w.avx2, want) << what;
+        EXPECT_EQ(w.sse2, want) << what;
+        if (want) {  // by the blocks (the count is the last walk's, SSE2)
+            EXPECT_EQ(vertex_lines_by_token(), 0u) << what;
+        }
+    });
+}
+
+// Edited poses with texture coordinates: whatever Check::values takes, Check::tokens takes
+// with the same tail, and whatever Check::tokens takes is the reader's records, each with
+// pose 0's texture coordinate text; the three classifiers agree.
+TEST(VertexLines, TokensTakeTheReadersRecordsWithPoseZerosTextureCoordinates) {
+    std::mt19937 rng(19);
+    const std::vector<std::string> props = {"x", "y", "z", "nx", "ny", "nz", "s", "t"};
+    const size_t m = 150;
+    int values_took = 0, tokens_took = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Style style = Style(i % 3);
+        const std::string base =
+            header(props, m) + vertex_lines(m, props.size(), style, rng) + "3 0 1 2\n";
+        std::optional<VertexLines> ply = ascii_ply_layout(base);
+        ASSERT_TRUE(ply);
+        ASSERT_TRUE(ply->blockwise);
+        const Text first(base);
+        std::string uvs;
+        UvText collect = UvText::collect(uvs);
+        ASSERT_TRUE(
+            take_vertex_lines(first.begin() + ply->header.size(), first.end(), *ply, collect));
+        std::string s = base;
+        for (int e = 0, n = i % 5 == 0 ? 0 : 1 + int(rng() % 3); e < n; ++e)
+            s = edited(s, ply->header.size(), rng);
+        const Text text(s);
+        const char* body = text.begin() + ply->header.size();
+        UvText values_uv = UvText::compare(uvs);
+        const char* values = take_vertex_lines(body, text.end(), *ply, values_uv);
+        if (values && !values_uv.complete()) values = nullptr;
+        const TokenWalks w = token_walks(text, *ply, &uvs);
+        ASSERT_EQ(w.avx2, w.fastest) << "edit " << i;
+        ASSERT_EQ(w.sse2, w.fastest) << "edit " << i;
+        if (values) {
+            ASSERT_EQ(w.fastest, values) << "edit " << i;
+        }
+        if (w.fastest) {
+            std::string uv_text;
+            EXPECT_EQ(fuzz::reader_records(body, text.end(), m, props.size(), 2, &uv_text),
+                      w.fastest)
+                << "edit " << i;
+            EXPECT_TRUE(uv_text == uvs) << "edit " << i;
+        }
+        if (i % 5 == 0) {
+            EXPECT_NE(w.fastest, nullptr) << "unedited " << i;
+        }
+        values_took += values != nullptr;
+        tokens_took += w.fastest != nullptr;
+    }
+    // Edits that leave the records but not their values: taken by tokens only.
+    EXPECT_GT(tokens_took, values_took + 100);
+    EXPECT_LT(tokens_took, 2900);
+}
+
+// Check::tokens goes by blocks for a layout the values go token by token (integer colours), as
+// long as it has no texture coordinates: a colour out of its type's range is still a record.
+TEST(VertexLines, TokensGoByBlocksForIntegerProperties) {
+    const Text text(header({"x", "y", "z", "red"}, 2, "uchar") + "1 2 3 255\n4 5 6 256\n3 0 1 2\n");
+    std::optional<VertexLines> ply = ascii_ply_layout(text.bytes);
+    ASSERT_TRUE(ply);
+    ASSERT_FALSE(ply->blockwise);
+    UvText uv = UvText::ignore();
+    const char* tail = take_vertex_lines(text.begin() + ply->header.size(), text.end(), *ply, uv,
+                                         Blocks::fastest, Check::tokens);
+    EXPECT_EQ(tail, text.end() - std::string("3 0 1 2\n").size());
+    EXPECT_EQ(vertex_lines_by_token(), 0u);
 }
 
 // The OFF keywords and count lines io/off_reader.cpp reads, and the ones left to it.
