@@ -258,8 +258,10 @@ nlohmann::json bake_once(const BakeFlags& s, PoseSet* given_poses, const RunHook
         std::vector<std::string> own = {s.output};  // this run's outputs are never its inputs
         if (plan.format->companion) own.push_back(plan.format->companion(s.output));
         const std::vector<std::string> paths = input_paths(s.inputs, s.ext, own);
+        // The poses no frame weighs, when the output is made of blended frames (glTF reads
+        // every keyframe for its morph targets).
         std::vector<bool> unread;
-        if (check_later) unread = unread_poses(s, scheme, paths.size());
+        if (check_later && plan.format->blended) unread = unread_poses(s, scheme, paths.size());
         // Streamed: outputs made of blended frames read the keyframes as the window needs
         // them (core/key_window.h); glTF reads each once as it writes its morph target
         // (twice with --compress), a batch on the pool at a time.

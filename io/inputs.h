@@ -68,10 +68,11 @@ PoseSet load_poses(const std::vector<std::string>& paths, ThreadPool& pool,
 // is written.
 PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                             std::vector<std::string>& warnings);
-// The same, for a bake that never reads the poses marked in `unread` (a slice's). A text pose
-// among them that has pose 0's header needs only vertex lines its reader takes as vertex
-// records (the declared number of tokens each, pose 0's texture coordinate text), whatever
-// their values, as a binary PLY's values are not looked at: its topology is what is checked.
+// The same, for a bake that never reads the poses marked in `unread` (a slice's into blended
+// frames). A text pose among them that has pose 0's header needs only vertex lines its
+// reader takes as vertex records (the declared number of tokens each, pose 0's texture
+// coordinate text), whatever their values, and pose 0's bytes from the first face on, as a
+// binary PLY's values are not looked at: its topology is what is checked.
 // With `defer`, when pose 0 and they are text poses in one folder, they are compared with pose
 // 0's text while the bake runs instead (the set's later_check), as if they matched; a sink
 // commits nothing until that check says so (FrameSink::holds_commits). When a pose checked

@@ -2,8 +2,9 @@
 // Internal to io/: the vertex lines of an ASCII PLY or OFF checked without building a mesh,
 // what the topology check (io/pose_stream.cpp) reads of every pose but pose 0. A line is
 // accepted only when the reader (io/ply_reader.cpp, io/off_reader.cpp) reads every value on
-// it (finite, in range, the declared count); anything else is left to the reader (the pose
-// is then read whole).
+// it (finite, in range, the declared count), or, for a pose whose values are never used
+// (Check::tokens), when the reader takes it as one vertex record; anything else is left to
+// the reader (the pose is then read whole).
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -100,7 +101,8 @@ private:
 };
 
 // Walks ply.vertex_count vertex lines from p: each exactly the properties' plain numbers
-// (blanks between, a '\r' before the '\n' allowed), the texture coordinates handed to `uv`.
+// (blanks between, a '\r' before the '\n' allowed; with Check::tokens, as many tokens),
+// the texture coordinates handed to `uv`.
 // Returns where the tail starts, or null when a line is not so, `uv` says no or the text
 // ends first. The text must be readable for 64 bytes past `end`, and hold a '\0' at `end`.
 // `blocks`: the classifier for a blockwise layout, the fastest this CPU has (AVX-512, AVX2)
@@ -108,8 +110,10 @@ private:
 // `check`: Check::values takes a line only when the reader reads every value on it;
 // Check::tokens, for a pose whose values are never used, when the reader takes it as one
 // vertex record (the declared number of tokens), whatever its values (what a line must be
-// for the reader to reach the faces where pose 0's are). The texture coordinate text is
-// compared either way.
+// for the reader to reach the faces where pose 0's are): a line with a byte the reader
+// splits on that the blocks do not ('\v', '\f'), another control byte, a '#' (an OFF
+// comment) or a '\r' before its end goes a token at a time, by values. The texture
+// coordinate text is compared either way.
 enum class Blocks { fastest, avx2, sse2 };
 enum class Check { values, tokens };
 const char* take_vertex_lines(const char* p, const char* end, const VertexLines& ply, UvText& uv,

@@ -445,9 +445,15 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
         EXPECT_EQ(pc2.code, 0) << in << ": " << pc2.err;
         EXPECT_TRUE(fs::exists(out + "/slice.pc2")) << in;
         fs::remove(out + "/slice.pc2");
+        // glTF reads every keyframe for its morph targets, a slice's too.
+        RunResult glb =
+            run_keybake({"bake", in, "-o", out + "/slice.glb", "--frames", "30:40", "-q"});
+        EXPECT_EQ(glb.code, 2) << in << ": " << glb.err;
+        EXPECT_NE(glb.err.find(pose + ": "), std::string::npos) << glb.err;
+        EXPECT_FALSE(fs::exists(out + "/slice.glb")) << in;
         if (in != binary) {
             std::string more = good;
-            more.insert(more.find('\n', first), " 0");
+            more.insert(more.find(' ', first), " 0");  // after x
             write_file(pose, more);
             RunResult whole_more = run_keybake({"bake", in, "-o", out + "/whole/f_%04d.ply"});
             EXPECT_EQ(whole_more.code, 2) << in << ": " << whole_more.err;

@@ -100,10 +100,11 @@ inline std::string check_off(const char* data, size_t size) {
 }
 
 // What io/ply_reader.cpp and io/off_reader.cpp take as `m` vertex records of `n` values
-// each from `body`: a line each, its tokens split by the readers' blanks. The tail, or null;
+// each from `body`: a line each, its tokens split by the readers' blanks (with `off`, up to a
+// '#', which starts a comment). The tail, or null;
 // with `uvs`, each line's text from its uvs-th last token through its '\n' appended to
 // `uv_text` (the texture coordinate text of a blockwise layout).
-inline const char* reader_records(const char* body, const char* end, uint64_t m, size_t n,
+inline const char* reader_records(const char* body, const char* end, uint64_t m, size_t n, bool off,
                                   size_t uvs = 0, std::string* uv_text = nullptr) {
     auto blank = [](char c) {
         return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
@@ -113,7 +114,7 @@ inline const char* reader_records(const char* body, const char* end, uint64_t m,
         const char* nl = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
         if (!nl) return nullptr;
         std::vector<const char*> starts;
-        for (const char* q = p; q != nl; ++q)
+        for (const char* q = p; q != nl && !(off && *q == '#'); ++q)
             if (!blank(*q) && (q == p || blank(q[-1]))) starts.push_back(q);
         if (starts.size() != n) return nullptr;
         if (uv_text && uvs > 0) uv_text->append(starts[n - uvs], nl + 1);
@@ -159,8 +160,19 @@ inline std::string check_walks(const std::string& text, size_t size, bool off) {
             return "the classifiers' Check::tokens verdicts differ";
         tokens = got;
     }
-    if (tokens && reader_records(body, end, lines->vertex_count, lines->props.size()) != tokens)
+    size_t uvs = 0;
+    for (const VertexLines::Prop& prop : lines->props) uvs += prop.uv;
+    std::string reader_uvs;
+    if (tokens && reader_records(body, end, lines->vertex_count, lines->props.size(), off, uvs,
+                                 &reader_uvs) != tokens)
         return "Check::tokens took lines that are not the readers' records";
+    if (tokens && lines->blockwise) {  // their texture coordinate text is the readers'
+        UvText compare = UvText::compare(reader_uvs);
+        if (take_vertex_lines(body, end, *lines, compare, Blocks::fastest, Check::tokens) !=
+                tokens ||
+            !compare.complete())
+            return "Check::tokens does not take the readers' texture coordinate text";
+    }
     if (!by_token) return "";
     if (tokens != by_token) return "Check::tokens does not take what the values take";
     if (uv_blocks != uv_avx2 || uv_blocks != uv_sse2) return "the classifiers collect other text";

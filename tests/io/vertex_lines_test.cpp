@@ -396,12 +396,25 @@ TokenWalks token_walks(const Text& text, const VertexLines& ply, const std::stri
 // reader splits on that the blocks do not ('\v'), an OFF comment's '#' or a '\r' inside a line
 // send it a token at a time, which decides by values.
 TEST(VertexLines, TokensTakeLinesOfTheirCountWhateverTheirValues) {
-    const std::vector<LineCase> cases = {
-        {"1 2 3", true},          {"nan 0 0", true},   {"inf -inf 1e999", true},
-        {"abc x 1.2.3", true},    {"--1 0 0\r", true}, {"\xff\xfe 0 0", true},
-        {"  1\t2 \t3 \t ", true}, {"1 2", false},      {"1 2 3 4", false},
-        {"1 2 3 #", false},       {"# 1 2 3", false},  {"1 2\r3", false},
-        {"1\v2 3", false},        {"1\f2 3", false},   {"", false}};
+    const std::vector<LineCase> cases = {{"1 2 3", true},
+                                         {"nan 0 0", true},
+                                         {"inf -inf 1e999", true},
+                                         {"abc x 1.2.3", true},
+                                         {"--1 0 0\r", true},
+                                         {"\xff\xfe 0 0", true},
+                                         {"  1\t2 \t3 \t ", true},
+                                         {"1 2", false},
+                                         {"1 2 3 4", false},
+                                         {"1 2 3 #", false},
+                                         {"# 1 2 3", false},
+                                         {"1 2\r3", false},
+                                         {"1\v2 3", false},
+                                         {"1\f2 3", false},
+                                         {"", false},
+                                         // Three tokens to the blocks, four to the reader.
+                                         {"1\v2 3 4", false},
+                                         {"1 2 3\f4", false},
+                                         {"1 2\r3 4", false}};
     each_line_shifted(cases, [](const Text& text, const VertexLines& ply, const char* want,
                                 const std::string& what) {
         const TokenWalks w = token_walks(text, ply);
@@ -412,6 +425,17 @@ TEST(VertexLines, TokensTakeLinesOfTheirCountWhateverTheirValues) {
             EXPECT_EQ(vertex_lines_by_token(), 0u) << what;
         }
     });
+    // In an OFF a '#' starts a comment: one value to the reader, three tokens to the blocks.
+    for (const char* line : {"1 #2 3", "1 2 3 # 4"}) {
+        const std::string lines = std::string("0 0 0\n") + line + "\n0 0 0\n";
+        const Text text("OFF\n3 1 0\n" + lines + "3 0 1 2\n");
+        std::optional<VertexLines> off = ascii_off_layout(text.bytes);
+        ASSERT_TRUE(off);
+        const TokenWalks w = token_walks(text, *off);
+        EXPECT_EQ(w.fastest, nullptr) << line;
+        EXPECT_EQ(w.avx2, nullptr) << line;
+        EXPECT_EQ(w.sse2, nullptr) << line;
+    }
 }
 
 // Edited poses with texture coordinates: whatever Check::values takes, Check::tokens takes
@@ -450,7 +474,7 @@ TEST(VertexLines, TokensTakeTheReadersRecordsWithPoseZerosTextureCoordinates) {
         }
         if (w.fastest) {
             std::string uv_text;
-            EXPECT_EQ(fuzz::reader_records(body, text.end(), m, props.size(), 2, &uv_text),
+            EXPECT_EQ(fuzz::reader_records(body, text.end(), m, props.size(), false, 2, &uv_text),
                       w.fastest)
                 << "edit " << i;
             EXPECT_TRUE(uv_text == uvs) << "edit " << i;
