@@ -332,6 +332,16 @@ inline const char* uv_start_before(const char* nl, size_t uvs) {
     return e;
 }
 
+// The bit of the set bit of `mask` with n below it (mask has more than n).
+inline unsigned nth_lowest(uint64_t mask, size_t n) {
+    for (; n > 0; --n) mask &= mask - 1;
+    return unsigned(std::countr_zero(mask));
+}
+
+// The most texture coordinates on a line Check::tokens finds by their places (more: the
+// layout goes a token at a time).
+constexpr size_t kMaxUvPlaces = 8;
+
 // The bit of the n-th highest set bit of `mask` (n >= 1, mask has at least n).
 inline unsigned nth_highest(uint64_t mask, size_t n) {
     for (; n > 1; --n) mask &= ~(uint64_t(1) << (63 - std::countl_zero(mask)));
@@ -358,6 +368,22 @@ inline const char* blockwise(const char* p, const char* end, uint64_t want, cons
     const size_t tokens_per_line = ply.props.size();
     size_t uvs = 0;
     for (const VertexLines::Prop& prop : ply.props) uvs += prop.uv;
+    // Check::tokens of a layout whose texture coordinate text is its tokens (not blockwise):
+    // each texture coordinate found by its place on the line, as the line's blocks go by
+    // (`uv_at`, the current line's found so far), and handed to `uv` with a blank.
+    const bool uv_by_place =
+        check == Check::tokens && uvs > 0 && uvs <= kMaxUvPlaces && !ply.blockwise;
+    size_t uv_place[kMaxUvPlaces], found = 0;
+    const char* uv_at[kMaxUvPlaces];
+    for (size_t k = 0, n = 0; uv_by_place && k < ply.props.size(); ++k)
+        if (ply.props[k].uv) uv_place[n++] = k;
+    // Finds the texture coordinates among `mask`'s token starts (block `q`), the line's
+    // tokens `first` on.
+    auto find_uvs = [&](uint64_t mask, size_t first, const char* q) {
+        const size_t last = first + size_t(std::popcount(mask));
+        for (; found < uvs && uv_place[found] < last; ++found)
+            uv_at[found] = q + nth_lowest(mask, uv_place[found] - first);
+    };
     // Each mask's last bit in the previous block (the byte before p ends the header's line).
     uint64_t last_sep = 1, last_sep_minus = 1, last_minus = 0, last_cr = 0, last_lone_dot = 0;
     uint64_t last_dot = 0, last_token = 0;
@@ -406,10 +432,21 @@ inline const char* blockwise(const char* p, const char* end, uint64_t want, cons
             const size_t here_count = size_t(std::popcount(here));
             if (line_bad || (bad & range) != 0 || line_tokens + here_count != tokens_per_line) {
                 ++lines_by_token;
-                if (take_line<false>(line, ply, uv) != next) return nullptr;
-                if (uvs > 0) {
-                    const char* from_uv = uv_start_before(next - 1, uvs);
-                    if (!uv.take(from_uv, size_t(next - from_uv))) return nullptr;
+                if (uv_by_place) {
+                    if (take_line<true>(line, ply, uv) != next) return nullptr;
+                } else {
+                    if (take_line<false>(line, ply, uv) != next) return nullptr;
+                    if (uvs > 0) {
+                        const char* from_uv = uv_start_before(next - 1, uvs);
+                        if (!uv.take(from_uv, size_t(next - from_uv))) return nullptr;
+                    }
+                }
+            } else if (uv_by_place) {
+                find_uvs(here, line_tokens, q);
+                for (size_t k = 0; k < uvs; ++k) {
+                    const char* e = uv_at[k];
+                    while (*e != ' ' && *e != '\t' && *e != '\r' && *e != '\n') ++e;
+                    if (!uv.take_token(uv_at[k], size_t(e - uv_at[k]))) return nullptr;
                 }
             } else if (uvs > 0) {
                 // The uvs-th last token start: in this block, the previous one, or (a line
@@ -423,7 +460,7 @@ inline const char* blockwise(const char* p, const char* end, uint64_t want, cons
             }
             taken = ++lines;
             if (lines == want) return next;
-            line = next, line_bad = false, line_tokens = 0, before_starts = 0;
+            line = next, line_bad = false, line_tokens = 0, before_starts = 0, found = 0;
             from = at + 1;
         }
         before_starts = 0;
@@ -431,6 +468,7 @@ inline const char* blockwise(const char* p, const char* end, uint64_t want, cons
             const uint64_t rest = bit_range(from, 63);
             line_bad = line_bad || (bad & rest) != 0;
             before_starts = starts & rest;
+            if (uv_by_place) find_uvs(before_starts, line_tokens, q);
             line_tokens += size_t(std::popcount(before_starts));
         }
         last_sep = sep >> 63, last_sep_minus = (sep | c.minus) >> 63, last_minus = c.minus >> 63;
@@ -479,11 +517,11 @@ const char* take_vertex_lines(const char* p, const char* end, uint64_t count,
                               [[maybe_unused]] Blocks blocks, Check check) {
     lines_by_token = 0;
 #if defined(__SSE2__)
-    // Check::tokens takes any layout but one whose texture coordinates are not the blockwise
-    // walk's text (pose 0's, collected by Check::values).
-    const bool uvs = std::any_of(ply.props.begin(), ply.props.end(),
-                                 [](const VertexLines::Prop& prop) { return prop.uv; });
-    if (ply.blockwise || (check == Check::tokens && !uvs)) {
+    // Check::tokens takes any layout by blocks (but one of more texture coordinates than it
+    // finds by their places).
+    const size_t uvs = size_t(std::count_if(ply.props.begin(), ply.props.end(),
+                                            [](const VertexLines::Prop& prop) { return prop.uv; }));
+    if (ply.blockwise || (check == Check::tokens && uvs <= kMaxUvPlaces)) {
         static const int best = __builtin_cpu_supports("popcnt") == 0 ? 0
                                 : __builtin_cpu_supports("avx512bw")  ? 2
                                 : __builtin_cpu_supports("avx2")      ? 1

@@ -105,8 +105,9 @@ private:
 // the texture coordinates handed to `uv`.
 // Returns where the tail starts, or null when a line is not so, `uv` says no or the text
 // ends first. The text must be readable for 64 bytes past `end`, and hold a '\0' at `end`.
-// `blocks`: the classifier for a blockwise layout, the fastest this CPU has (AVX-512, AVX2)
-// unless the tests ask for another one (AVX2 at most, or the baseline SSE2).
+// `blocks`: the classifier for a blockwise layout (with Check::tokens, any layout), the fastest
+// this CPU has (AVX-512, AVX2) unless the tests ask for another one (AVX2 at most, or the
+// baseline SSE2).
 // `check`: Check::values takes a line only when the reader reads every value on it;
 // Check::tokens, for a pose whose values are never used, when the reader takes it as one
 // vertex record (the declared number of tokens), whatever its values (what a line must be

@@ -99,25 +99,37 @@ inline std::string check_off(const char* data, size_t size) {
     }
 }
 
-// What io/ply_reader.cpp and io/off_reader.cpp take as `m` vertex records of `n` values
-// each from `body`: a line each, its tokens split by the readers' blanks (with `off`, up to a
-// '#', which starts a comment). The tail, or null;
-// with `uvs`, each line's text from its uvs-th last token through its '\n' appended to
-// `uv_text` (the texture coordinate text of a blockwise layout).
-inline const char* reader_records(const char* body, const char* end, uint64_t m, size_t n, bool off,
-                                  size_t uvs = 0, std::string* uv_text = nullptr) {
+// What io/ply_reader.cpp and io/off_reader.cpp take as the vertex records of `lines`' layout
+// from `body`: a line each, its tokens split by the readers' blanks (with `off`, up to a
+// '#', which starts a comment). The tail, or null; with `uv_text`, the texture coordinate
+// text appended to it as the layout's walks take it (UvText): for a blockwise layout each
+// line's text from its first texture coordinate through its '\n', else each texture
+// coordinate token and a blank.
+inline const char* reader_records(const char* body, const char* end, const VertexLines& lines,
+                                  bool off, std::string* uv_text = nullptr) {
     auto blank = [](char c) {
         return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
     };
+    const size_t n = lines.props.size();
     const char* p = body;
-    for (uint64_t v = 0; v < m; ++v) {
+    for (uint64_t v = 0; v < lines.vertex_count; ++v) {
         const char* nl = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
         if (!nl) return nullptr;
         std::vector<const char*> starts;
         for (const char* q = p; q != nl && !(off && *q == '#'); ++q)
             if (!blank(*q) && (q == p || blank(q[-1]))) starts.push_back(q);
         if (starts.size() != n) return nullptr;
-        if (uv_text && uvs > 0) uv_text->append(starts[n - uvs], nl + 1);
+        for (size_t k = 0; uv_text && k < n; ++k) {
+            if (!lines.props[k].uv) continue;
+            if (lines.blockwise) {
+                uv_text->append(starts[k], nl + 1);
+                break;
+            }
+            const char* e = starts[k];
+            while (e != nl && !blank(*e)) ++e;
+            uv_text->append(starts[k], e);
+            *uv_text += ' ';
+        }
         p = nl + 1;
     }
     return p;
@@ -125,9 +137,9 @@ inline const char* reader_records(const char* body, const char* end, uint64_t m,
 
 // The vertex-line walks of the topology check (io/vertex_lines.h), on hostile text. Byte 0
 // picks one of five headers (ASCII PLY of floats, with normals and texture coordinates, with
-// uchar colours; STOFF; NOFF), byte 1 the vertex count (1 to 16), the rest is the body. Every
-// blockwise walk (AVX-512, AVX2, SSE2 as the CPU has them) must give the token walk's
-// verdict and tail, texture coordinates collected; compared with what it collected, a walk
+// texture coordinates then uchar colours; STOFF; NOFF), byte 1 the vertex count (1 to 16), the rest
+// is the body. Every blockwise walk (AVX-512, AVX2, SSE2 as the CPU has them) must give the token
+// walk's verdict and tail, texture coordinates collected; compared with what it collected, a walk
 // must accept its own text again. Check::tokens: the classifiers agree, what the values
 // take it takes with the same tail (and their texture coordinate text), and what it takes
 // is the readers' records. The layouts of the raw input, as a whole file, are taken the
@@ -160,13 +172,10 @@ inline std::string check_walks(const std::string& text, size_t size, bool off) {
             return "the classifiers' Check::tokens verdicts differ";
         tokens = got;
     }
-    size_t uvs = 0;
-    for (const VertexLines::Prop& prop : lines->props) uvs += prop.uv;
     std::string reader_uvs;
-    if (tokens && reader_records(body, end, lines->vertex_count, lines->props.size(), off, uvs,
-                                 &reader_uvs) != tokens)
+    if (tokens && reader_records(body, end, *lines, off, &reader_uvs) != tokens)
         return "Check::tokens took lines that are not the readers' records";
-    if (tokens && lines->blockwise) {  // their texture coordinate text is the readers'
+    if (tokens) {  // their texture coordinate text is the readers'
         UvText compare = UvText::compare(reader_uvs);
         if (take_vertex_lines(body, end, *lines, compare, Blocks::fastest, Check::tokens) !=
                 tokens ||
@@ -176,7 +185,7 @@ inline std::string check_walks(const std::string& text, size_t size, bool off) {
     if (!by_token) return "";
     if (tokens != by_token) return "Check::tokens does not take what the values take";
     if (uv_blocks != uv_avx2 || uv_blocks != uv_sse2) return "the classifiers collect other text";
-    if (lines->blockwise) {
+    {
         UvText compare = UvText::compare(uv_blocks);
         if (take_vertex_lines(body, end, *lines, compare, Blocks::fastest, Check::tokens) !=
                 by_token ||
@@ -200,8 +209,8 @@ inline std::string lines_text(const char* data, size_t size, bool& off, size_t& 
         "property float x\nproperty float y\nproperty float z\n",
         "property float x\nproperty float y\nproperty float z\nproperty float nx\n"
         "property float ny\nproperty float nz\nproperty float s\nproperty float t\n",
-        "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
-        "property uchar green\nproperty uchar blue\n"};
+        "property float x\nproperty float y\nproperty float z\nproperty float s\n"
+        "property float t\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"};
     const unsigned layout = uint8_t(data[0]) % 5, count = 1 + uint8_t(data[1]) % 16;
     std::string text;
     if (layout < 3)

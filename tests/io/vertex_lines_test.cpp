@@ -438,60 +438,88 @@ TEST(VertexLines, TokensTakeLinesOfTheirCountWhateverTheirValues) {
     }
 }
 
-// Edited poses with texture coordinates: whatever Check::values takes, Check::tokens takes
-// with the same tail, and whatever Check::tokens takes is the reader's records, each with
-// pose 0's texture coordinate text; the three classifiers agree.
-TEST(VertexLines, TokensTakeTheReadersRecordsWithPoseZerosTextureCoordinates) {
-    std::mt19937 rng(19);
-    const std::vector<std::string> props = {"x", "y", "z", "nx", "ny", "nz", "s", "t"};
-    const size_t m = 150;
-    int values_took = 0, tokens_took = 0;
-    for (int i = 0; i < 3000; ++i) {
-        const Style style = Style(i % 3);
-        const std::string base =
-            header(props, m) + vertex_lines(m, props.size(), style, rng) + "3 0 1 2\n";
-        std::optional<VertexLines> ply = ascii_ply_layout(base);
-        ASSERT_TRUE(ply);
-        ASSERT_TRUE(ply->blockwise);
-        const Text first(base);
-        std::string uvs;
-        UvText collect = UvText::collect(uvs);
-        ASSERT_TRUE(
-            take_vertex_lines(first.begin() + ply->header.size(), first.end(), *ply, collect));
-        std::string s = base;
-        for (int e = 0, n = i % 5 == 0 ? 0 : 1 + int(rng() % 3); e < n; ++e)
-            s = edited(s, ply->header.size(), rng);
-        const Text text(s);
-        const char* body = text.begin() + ply->header.size();
-        UvText values_uv = UvText::compare(uvs);
-        const char* values = take_vertex_lines(body, text.end(), *ply, values_uv);
-        if (values && !values_uv.complete()) values = nullptr;
-        const TokenWalks w = token_walks(text, *ply, &uvs);
-        ASSERT_EQ(w.avx2, w.fastest) << "edit " << i;
-        ASSERT_EQ(w.sse2, w.fastest) << "edit " << i;
-        if (values) {
-            ASSERT_EQ(w.fastest, values) << "edit " << i;
-        }
-        if (w.fastest) {
-            std::string uv_text;
-            EXPECT_EQ(fuzz::reader_records(body, text.end(), m, props.size(), false, 2, &uv_text),
-                      w.fastest)
-                << "edit " << i;
-            EXPECT_TRUE(uv_text == uvs) << "edit " << i;
-        }
-        if (i % 5 == 0) {
-            EXPECT_NE(w.fastest, nullptr) << "unedited " << i;
-        }
-        values_took += values != nullptr;
-        tokens_took += w.fastest != nullptr;
+// The vertex lines of `vertex_lines`, each with uchar colours after its values (before any
+// blanks or '\r' that end it), as Blender writes a mesh with a colour layer.
+std::string with_colours(const std::string& lines, std::mt19937& rng) {
+    std::string out;
+    size_t from = 0;
+    for (size_t nl = lines.find('\n'); nl != std::string::npos; nl = lines.find('\n', from)) {
+        size_t end = nl;
+        while (end > from && (lines[end - 1] == ' ' || lines[end - 1] == '\r')) --end;
+        out.append(lines, from, end - from);
+        out += " " + std::to_string(rng() % 256) + " " + std::to_string(rng() % 256) + " " +
+               std::to_string(rng() % 256) + " 255";
+        out.append(lines, end, nl + 1 - end);
+        from = nl + 1;
     }
-    // Edits that leave the records but not their values: taken by tokens only.
-    EXPECT_GT(tokens_took, values_took + 100);
-    EXPECT_LT(tokens_took, 2900);
+    return out;
 }
 
-// Check::tokens goes by blocks for a layout the values go token by token (integer colours), as
-// long as it has no texture coordinates: a colour out of its type's range is still a record.
+// Edited poses with texture coordinates, last on the line (blockwise: the text from the first
+// one through the '\n') or before uchar colours (their tokens): whatever Check::values takes,
+// Check::tokens takes with the same tail, and whatever Check::tokens takes is the reader's
+// records, with pose 0's texture coordinate text; the three classifiers agree.
+TEST(VertexLines, TokensTakeTheReadersRecordsWithPoseZerosTextureCoordinates) {
+    std::mt19937 rng(19);
+    const size_t m = 150;
+    for (bool colours : {false, true}) {
+        const std::vector<std::string> props =
+            colours ? std::vector<std::string>{"x", "y", "z", "s", "t"}
+                    : std::vector<std::string>{"x", "y", "z", "nx", "ny", "nz", "s", "t"};
+        std::string head = header(props, m);
+        if (colours)
+            head.insert(head.find("element face"),
+                        "property uchar red\nproperty uchar green\n"
+                        "property uchar blue\nproperty uchar alpha\n");
+        int values_took = 0, tokens_took = 0;
+        for (int i = 0; i < 3000; ++i) {
+            const Style style = Style(i % 3);
+            std::string lines = vertex_lines(m, props.size(), style, rng);
+            if (colours) lines = with_colours(lines, rng);
+            const std::string base = head + lines + "3 0 1 2\n";
+            std::optional<VertexLines> ply = ascii_ply_layout(base);
+            ASSERT_TRUE(ply);
+            ASSERT_EQ(ply->blockwise, !colours);
+            const Text first(base);
+            std::string uvs;
+            UvText collect = UvText::collect(uvs);
+            ASSERT_TRUE(
+                take_vertex_lines(first.begin() + ply->header.size(), first.end(), *ply, collect));
+            std::string s = base;
+            for (int e = 0, n = i % 5 == 0 ? 0 : 1 + int(rng() % 3); e < n; ++e)
+                s = edited(s, ply->header.size(), rng);
+            const Text text(s);
+            const char* body = text.begin() + ply->header.size();
+            UvText values_uv = UvText::compare(uvs);
+            const char* values = take_vertex_lines(body, text.end(), *ply, values_uv);
+            if (values && !values_uv.complete()) values = nullptr;
+            const TokenWalks w = token_walks(text, *ply, &uvs);
+            ASSERT_EQ(w.avx2, w.fastest) << colours << " edit " << i;
+            ASSERT_EQ(w.sse2, w.fastest) << colours << " edit " << i;
+            if (values) {
+                ASSERT_EQ(w.fastest, values) << colours << " edit " << i;
+            }
+            if (w.fastest) {
+                std::string uv_text;
+                EXPECT_EQ(fuzz::reader_records(body, text.end(), *ply, false, &uv_text), w.fastest)
+                    << colours << " edit " << i;
+                EXPECT_TRUE(uv_text == uvs) << colours << " edit " << i;
+            }
+            if (i % 5 == 0) {
+                EXPECT_NE(w.fastest, nullptr) << colours << " unedited " << i;
+                EXPECT_EQ(vertex_lines_by_token(), 0u) << colours << " unedited " << i;
+            }
+            values_took += values != nullptr;
+            tokens_took += w.fastest != nullptr;
+        }
+        // Edits that leave the records but not their values: taken by tokens only.
+        EXPECT_GT(tokens_took, values_took + 100) << colours;
+        EXPECT_LT(tokens_took, 2900) << colours;
+    }
+}
+
+// Check::tokens goes by blocks for a layout the values go token by token (integer colours): a
+// colour out of its type's range is still a record.
 TEST(VertexLines, TokensGoByBlocksForIntegerProperties) {
     const Text text(header({"x", "y", "z", "red"}, 2, "uchar") + "1 2 3 255\n4 5 6 256\n3 0 1 2\n");
     std::optional<VertexLines> ply = ascii_ply_layout(text.bytes);
