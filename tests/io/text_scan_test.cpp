@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -27,36 +28,44 @@ bool reference_int(const std::string& tok, int64_t& v) {
     return r.ec == std::errc() && r.ptr == e;
 }
 
-// The token followed by a blank, as the readers see it inside a line.
+// The token followed by `after` (a blank, as the readers see it inside a line, by default),
+// in a buffer of its own that ends there: the parsers may read eight bytes at a time only
+// where eight remain.
 struct Parsed {
     bool ok;
     double d;
     int64_t i;
     size_t used;
 };
-Parsed take(const std::string& tok, bool as_int) {
-    std::string line = tok + " 7";
-    scan::Cursor c{line.data(), line.data() + line.size()};
+Parsed take(const std::string& tok, bool as_int, const std::string& after = " 7") {
+    const std::string text = tok + after;
+    std::unique_ptr<char[]> line(new char[text.size()]);
+    std::memcpy(line.get(), text.data(), text.size());
+    scan::Cursor c{line.get(), line.get() + text.size()};
     Parsed r{false, 0, 0, 0};
     r.ok = as_int ? c.take_int(r.i) : c.take_double(r.d);
-    r.used = size_t(c.p - line.data());
+    r.used = size_t(c.p - line.get());
     return r;
 }
 
+// The token read at the end of its buffer, before a short tail and before a long one (the
+// whole token then goes eight bytes at a time).
 void expect_same_double(const std::string& tok) {
     double want = 0;
     const bool ok = reference_double(tok, want);
-    Parsed got = take(tok, false);
-    ASSERT_EQ(got.ok, ok) << tok;
-    if (!ok) {
-        EXPECT_EQ(got.used, 0u) << tok << ": a failed parse does not move";
-        return;
+    for (const char* after : {"", " 7", "\t0.25 -1.5 0.75 3\n"}) {
+        Parsed got = take(tok, false, after);
+        ASSERT_EQ(got.ok, ok) << tok << " before '" << after << "'";
+        if (!ok) {
+            EXPECT_EQ(got.used, 0u) << tok << ": a failed parse does not move";
+            continue;
+        }
+        EXPECT_EQ(got.used, tok.size()) << tok;
+        uint64_t a, b;
+        std::memcpy(&a, &got.d, 8);
+        std::memcpy(&b, &want, 8);
+        EXPECT_EQ(a, b) << tok << ": " << got.d << " against " << want;
     }
-    EXPECT_EQ(got.used, tok.size()) << tok;
-    uint64_t a, b;
-    std::memcpy(&a, &got.d, 8);
-    std::memcpy(&b, &want, 8);
-    EXPECT_EQ(a, b) << tok << ": " << got.d << " against " << want;
 }
 
 TEST(TextScan, ShortDecimalsEqualFromCharsBitForBit) {
@@ -112,6 +121,12 @@ TEST(TextScan, ShortDecimalsEqualFromCharsBitForBit) {
                             "1,5",
                             "١"})
         expect_same_double(tok);
+    // Runs of thousands of digits: from_chars takes them, as before the short paths.
+    expect_same_double("0." + std::string(300, '0') + "1");
+    expect_same_double("0." + std::string(5000, '0'));
+    expect_same_double(std::string(5000, '0') + "1.5");
+    expect_same_double("1." + std::string(5000, '0'));
+    expect_same_double("1." + std::string(5000, '0') + "e3");
     Parsed tiny = take("-1e-400", false);  // underflow reads as a (signed) zero
     EXPECT_TRUE(tiny.ok && tiny.d == 0 && std::signbit(tiny.d));
 
@@ -119,13 +134,16 @@ TEST(TextScan, ShortDecimalsEqualFromCharsBitForBit) {
     for (int n = 0; n < 200000; ++n) {
         std::string tok;
         if (rng() % 3 == 0) tok += '-';
-        const int digits = 1 + int(rng() % 19);
+        if (rng() % 4 == 0) tok += std::string(rng() % 12, '0');  // leading zeros
+        const int digits = 1 + int(rng() % 27);
         const int point = int(rng() % (digits + 2)) - 1;  // -1: no point
         for (int d = 0; d < digits; ++d) {
             if (d == point) tok += '.';
             tok += char('0' + rng() % 10);
         }
         if (rng() % 3 == 0) tok += "e" + std::to_string(int(rng() % 61) - 30);
+        // A byte no number has, after the digits or in place of one.
+        if (rng() % 8 == 0) tok[rng() % tok.size()] = "x:/\xb0\x80,"[rng() % 6];
         expect_same_double(tok);
         if (HasFailure()) return;
     }
