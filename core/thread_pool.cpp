@@ -1,5 +1,8 @@
 #include "core/thread_pool.h"
 
+#include <cstdint>
+#include <exception>
+
 namespace kb {
 
 ThreadPool::ThreadPool(int threads) {
@@ -75,6 +78,74 @@ void ThreadPool::run(size_t tasks, const std::function<void(size_t)>& fn) {
         job_ = nullptr;
         error = error_;
     }
+    if (error) std::rethrow_exception(error);
+}
+
+void ThreadPool::run_ordered(size_t items, const std::function<void(size_t, size_t)>& take,
+                             const std::function<void(size_t, size_t)>& give,
+                             const std::function<void()>& first) {
+    const size_t slots = ordered_slots(items);
+    // Fewer items than threads: a slot each, and a thread for `first`.
+    const size_t threads = std::min(size_t(thread_count()), items + (first ? 1 : 0));
+    if (threads < 2) {
+        if (first) first();
+        for (size_t i = 0; i < items; ++i) {
+            take(i, 0);
+            give(i, 0);
+        }
+        return;
+    }
+    // A thread holds one item from its take to its give; the items between the last given
+    // and the one a thread takes are all in hand, one per other thread, so that item i -
+    // slots has been given when item i is taken.
+    std::mutex mutex;
+    std::condition_variable turn;
+    size_t next = 0, given = 0;  // items [0, given) have been given
+    bool first_done = !first, failed = false;
+    size_t failed_at = SIZE_MAX;  // the earliest item that threw (0 for `first`, items + 1)
+    std::exception_ptr error;
+    auto fail = [&](size_t at) {
+        std::lock_guard lock(mutex);
+        if (at < failed_at) failed_at = at, error = std::current_exception();
+        failed = true;
+        turn.notify_all();
+    };
+    run(threads, [&](size_t task) {
+        if (task == 0 && first) {
+            try {
+                first();
+            } catch (...) {
+                fail(0);
+                return;
+            }
+            std::lock_guard lock(mutex);
+            first_done = true;
+            turn.notify_all();
+        }
+        for (;;) {
+            size_t i;
+            {
+                std::lock_guard lock(mutex);
+                if (failed || next == items) return;
+                i = next++;
+            }
+            try {
+                take(i, i % slots);
+                {
+                    std::unique_lock lock(mutex);
+                    turn.wait(lock, [&] { return failed || (first_done && given == i); });
+                    if (failed) return;
+                }
+                give(i, i % slots);
+            } catch (...) {
+                fail(i + 1);
+                return;
+            }
+            std::lock_guard lock(mutex);
+            given = i + 1;
+            turn.notify_all();
+        }
+    });
     if (error) std::rethrow_exception(error);
 }
 

@@ -34,14 +34,14 @@ public:
     virtual ~KeyframePass() = default;
     // The keyframes a pass holds at once; `slot` below is below this.
     virtual size_t slots() const = 0;
-    // Reads keyframes 1 ... p-1 in batches of up to slots(): prepare(keyframe, slot) for each
-    // keyframe of a batch, on the reading threads (in parallel, one slot each), then
-    // use(keyframe, slot) for each on the calling thread in keyframe order, then the next
-    // batch. `alongside`, when given, runs once on one of the reading threads while the
-    // first batch is read (before any use; alone when there is no keyframe to read): work of
-    // the calling thread's that need not wait for it. Throws what the reading throws
-    // (InputError: a pose that no longer reads, a non-finite coordinate), or what prepare,
-    // use and alongside throw.
+    // Reads keyframes 1 ... p-1, up to slots() at once: prepare(keyframe, slot) for each on
+    // the reading threads (in parallel, one slot each), then use(keyframe, slot) for each in
+    // keyframe order, one at a time (while the next ones are read and prepared), a slot
+    // being read again only once its keyframe has been used. `alongside`, when given, runs
+    // once on one of the reading threads while the first keyframes are read (before any
+    // use; alone when there is no keyframe to read): work that need not wait for them.
+    // Throws what the reading throws (InputError: a pose that no longer reads, a non-finite
+    // coordinate; the earliest keyframe's), or what prepare, use and alongside throw.
     using Step = std::function<void(const Keyframe&, size_t slot)>;
     virtual void run(bool normals, const Step& prepare, const Step& use,
                      const std::function<void()>& alongside = {}) = 0;

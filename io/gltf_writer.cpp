@@ -4,7 +4,7 @@
 //   io/gltf_buffer    places the views in the buffers and streams buffer 0 to a file
 //   io/gltf_document  the JSON of the plan (io/gltf_json writes it)
 //   io/gltf_glb       the .glb container; a .gltf is written here, with its .bin beside it
-// The keyframes are read here (PoseReader), a batch at a time on the pool, as the layout's
+// The keyframes are read here (PoseReader), on the threads of the pool, as the layout's
 // passes over them go: besides the pose set, the writer holds pose 0's normals and one
 // keyframe's data per reading thread, never all of them (docs/gltf.md#memory-and-reading).
 #include "io/gltf_writer.h"
@@ -77,10 +77,12 @@ std::vector<uint32_t> triangulate_on(ThreadPool* pool, const float* positions, s
     return out;
 }
 
-// Keyframes 1 ... p-1 for the layout's passes: a batch of one keyframe per thread of the pool
-// read at once (parsing the pose files is most of a bake), each checked for non-finite
-// coordinates and, when asked, given its vertex normals on its thread. A held set's
-// keyframes are used where they are; a streamed set's are read into the batch's slots.
+// Keyframes 1 ... p-1 for the layout's passes: read on every thread of the pool, each thread
+// reading the next keyframe (parsing the pose files is most of a bake) into its slot,
+// checking it for non-finite coordinates and, when asked, giving it its vertex normals; the
+// keyframes are then used in order, one at a time, while the next ones are read
+// (ThreadPool::run_ordered). A held set's keyframes are used where they are; a streamed
+// set's are read into the slots.
 class PoseReader final : public gltf::KeyframePass {
 public:
     PoseReader(const PoseSet& poses, const std::vector<uint32_t>& triangles, ThreadPool* pool,
@@ -92,34 +94,25 @@ public:
     void run(bool normals, const Step& prepare, const Step& use,
              const std::function<void()>& alongside) override {
         const size_t p = poses_.keyframe_count();
+        const size_t keys = p > 0 ? p - 1 : 0;
         std::vector<Slot>& slots = slots_;  // kept from pass to pass, buffers and all
-        slots.resize(std::min(this->slots(), std::max<size_t>(p, 2) - 1));
-        if (alongside && p < 2) alongside();
-        for (size_t first = 1; first < p; first += slots.size()) {
+        slots.resize(pool_ ? pool_->ordered_slots(keys) : 1);
+        auto take = [&](size_t i, size_t s) {
             if (cancel_ && cancel_->load()) throw Cancelled{cancel_->load()};
-            const size_t count = std::min(slots.size(), p - first);
-            auto read_one = [&](size_t i) {
-                read(first + i, normals, slots[i]);
-                prepare(slots[i].key, i);
-            };
-            // Task 0 of the first batch is `alongside`, so that it starts at once.
-            const size_t side = first == 1 && alongside ? 1 : 0;
-            if (pool_ && count + side > 1) {
-                pool_->run(count + side, [&](size_t i) {
-                    if (i < side)
-                        alongside();
-                    else
-                        read_one(i - side);
-                });
-            } else {
-                if (side) alongside();
-                for (size_t i = 0; i < count; ++i) read_one(i);
-            }
-            for (size_t i = 0; i < count; ++i) {
-                colors_differ_ = colors_differ_ || slots[i].colors_differ;
-                use(slots[i].key, i);
-            }
+            read(i + 1, normals, slots[s]);
+            prepare(slots[s].key, s);
+        };
+        auto give = [&](size_t, size_t s) {
+            colors_differ_ = colors_differ_ || slots[s].colors_differ;
+            use(slots[s].key, s);
+        };
+        if (pool_) {
+            // `alongside` on a reading thread, so that it starts at once.
+            pool_->run_ordered(keys, take, give, alongside);
+            return;
         }
+        if (alongside) alongside();
+        for (size_t i = 0; i < keys; ++i) take(i, 0), give(i, 0);
     }
 
     // Whether a keyframe read so far has colours other than pose 0's.

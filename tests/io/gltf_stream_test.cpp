@@ -79,18 +79,22 @@ std::vector<std::string> bake_bytes(const PoseSet& poses, const std::string& pat
     return out;
 }
 
-// A held set read on the calling thread, the same set streamed and read 3 at a time, and
-// the held set read 3 at a time write the same bytes (to the same path, so that the names
-// in the JSON and the notes are the same too).
+// A held set read on the calling thread, the same set streamed and read on 2, 3 and 8
+// threads, and the held set read on 3 write the same bytes (to the same path, so that the
+// names in the JSON and the notes are the same too).
 void expect_same_files(const PoseSet& held, const GltfOptions& options, const std::string& what) {
     std::string path =
         test::scratch_dir("gltf_stream_" + what) + "/anim" + (options.binary ? ".glb" : ".gltf");
-    ThreadPool three(3);
     std::vector<std::string> a = bake_bytes(held, path, options, nullptr);
-    std::vector<std::string> b = bake_bytes(stream_from_memory(held), path, options, &three);
-    std::vector<std::string> c = bake_bytes(held, path, options, &three);
     ASSERT_FALSE(a.empty()) << what;
-    EXPECT_TRUE(a == b) << what << ": the streamed set's outputs differ";
+    for (int threads : {2, 3, 8}) {
+        ThreadPool pool(threads);
+        std::vector<std::string> b = bake_bytes(stream_from_memory(held), path, options, &pool);
+        EXPECT_TRUE(a == b) << what << ": the streamed set's outputs differ on " << threads
+                            << " threads";
+    }
+    ThreadPool three(3);
+    std::vector<std::string> c = bake_bytes(held, path, options, &three);
     EXPECT_TRUE(a == c) << what << ": the pooled held set's outputs differ";
 }
 
@@ -163,6 +167,29 @@ TEST(GltfStream, NonFiniteStreamedPoseIsAnInputErrorAndNoFile) {
         }
         EXPECT_TRUE(fs::is_empty(dir)) << "compress " << compress;  // no file, no scratch
     }
+}
+
+// Threads read the keyframes side by side, each taking the next: of two bad poses the
+// error names the earlier, whichever thread finds which first.
+TEST(GltfStream, TheEarliestBadPoseIsNamed) {
+    std::string dir = test::scratch_dir("gltf_stream_two_nan");
+    // The earlier one's last coordinate and the later one's first: the later is found
+    // bad sooner.
+    PoseSet held = wave_poses(9, 160);
+    held.positions[2].back() = NAN;
+    held.positions[5][1] = INFINITY;
+    for (int threads : {2, 3, 8})
+        for (int run = 0; run < 10; ++run) {
+            ThreadPool pool(threads);
+            try {
+                bake_bytes(stream_from_memory(held), dir + "/a.glb", {}, &pool);
+                FAIL() << "no InputError";
+            } catch (const InputError& e) {
+                EXPECT_NE(std::string(e.what()).find("poses/wave_2.ply"), std::string::npos)
+                    << threads << " threads: " << e.what();
+            }
+            ASSERT_TRUE(fs::is_empty(dir));
+        }
 }
 
 tinygltf::Model load_glb(const std::string& path) {
