@@ -395,12 +395,10 @@ struct AsciiFirst {
     }
 };
 
-std::optional<AsciiFirst> ascii_first(const std::string& path) {
+// Pose 0 as an ASCII PLY or OFF from its file `whole` (read_whole's), without the file.
+std::optional<AsciiFirst> ascii_first_of(const std::string& path, const WholeFile& whole) {
     const std::string extension = lower_extension(path);
-    if (extension != ".ply" && extension != ".off") return std::nullopt;
-    std::optional<WholeFile> whole = read_whole(path);
-    if (!whole) return std::nullopt;
-    const std::string_view file = whole->text;
+    const std::string_view file = whole.text;
     std::optional<VertexLines> lines = text_layout(extension, file);
     if (!lines) return std::nullopt;
     AsciiFirst first{path, extension, std::move(*lines), {}, {}, {}};
@@ -410,7 +408,20 @@ std::optional<AsciiFirst> ascii_first(const std::string& path) {
         take_vertex_lines(file.data() + first.lines.header.size(), end, first.lines, uv);
     if (!tail) return std::nullopt;
     first.tail.assign(tail, end);
-    first.file = std::move(whole);
+    return first;
+}
+
+bool text_extension(const std::string& path) {
+    const std::string extension = lower_extension(path);
+    return extension == ".ply" || extension == ".off";
+}
+
+std::optional<AsciiFirst> ascii_first(const std::string& path) {
+    if (!text_extension(path)) return std::nullopt;
+    std::optional<WholeFile> whole = read_whole(path);
+    if (!whole) return std::nullopt;
+    std::optional<AsciiFirst> first = ascii_first_of(path, *whole);
+    if (first) first->file = std::move(whole);
     return first;
 }
 
@@ -940,9 +951,30 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     // every other pose's face bytes are compared with them, one file per thread.
     std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
     std::shared_ptr<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
-    if (!first_faces && p > 1)
-        if (std::optional<AsciiFirst> a = ascii_first(paths[0]))
-            first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
+    const auto never_read = [&](size_t k) { return k < unread.size() && unread[k]; };
+    // Pose 0's text file, when its lines are taken on the pool while it is parsed there too:
+    // unless a check of the poses never read is to run while the bake does (it starts with
+    // pose 0's lines known).
+    std::optional<WholeFile> first_text;
+    std::once_flag first_lines;
+    if (!first_faces && p > 1) {
+        bool later = false;
+        for (size_t k = 1; k < p && defer; ++k) later = later || never_read(k);
+        if (later) {
+            if (std::optional<AsciiFirst> a = ascii_first(paths[0]))
+                first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
+        } else if (text_extension(paths[0])) {
+            first_text = read_whole(paths[0]);
+        }
+    }
+    // Pose 0's lines from first_text, by the first thread that needs them (the others wait).
+    auto take_first_lines = [&] {
+        std::call_once(first_lines, [&] {
+            if (!first_text) return;
+            if (std::optional<AsciiFirst> a = ascii_first_of(paths[0], *first_text))
+                first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
+        });
+    };
     Mesh mesh;
     std::exception_ptr first_error;
     std::vector<char> same_bytes(p, 0);
@@ -952,7 +984,6 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     const auto folder = [](const std::string& path) {
         return std::filesystem::path(path).parent_path();
     };
-    const auto never_read = [&](size_t k) { return k < unread.size() && unread[k]; };
     const auto deferred = [&](size_t k) {
         return defer && first_ascii && never_read(k) && folder(paths[k]) == folder(paths[0]);
     };
@@ -974,20 +1005,31 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
             same_bytes[k] = 1;  // as pose 0, until its check says otherwise
         else
             now.push_back(k);
+    // Task 0 parses pose 0 (from the bytes its lines were taken from, as read_mesh would);
+    // the others compare a pose with it, the first of them taking pose 0's lines first.
     pool.run(now.size(), [&](size_t i) {
         const size_t k = now[i];
         try {
-            if (k == 0)
-                mesh = first_ascii ? first_ascii->parse() : read_mesh(paths[0]);
-            else
-                same_bytes[k] =
-                    (first_faces && same_face_bytes(paths[k], *first_faces, stamps[k])) ||
-                    (first_ascii && same_ascii_pose(paths[k], *first_ascii, stamps[k],
-                                                    never_read(k) ? Check::tokens : Check::values));
+            if (k == 0) {
+                if (first_text)
+                    mesh =
+                        lower_extension(paths[0]) == ".ply"
+                            ? parse_ply(first_text->text.data(), first_text->text.size(), paths[0])
+                            : parse_off(first_text->text.data(), first_text->text.size(), paths[0]);
+                else
+                    mesh = first_ascii ? first_ascii->parse() : read_mesh(paths[0]);
+                return;
+            }
+            take_first_lines();
+            same_bytes[k] =
+                (first_faces && same_face_bytes(paths[k], *first_faces, stamps[k])) ||
+                (first_ascii && same_ascii_pose(paths[k], *first_ascii, stamps[k],
+                                                never_read(k) ? Check::tokens : Check::values));
         } catch (...) {
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }
     });
+    first_text.reset();
     if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     // Texture files resolve against each pose's folder: a pose elsewhere is compared whole.

@@ -567,7 +567,11 @@ void expect_edits_give_load_poses_verdict(const std::string& name, const std::st
                     break;
             }
         }
-        write_file(paths[1], edited);
+        // Pose 1 edited, or every fourth time pose 0 (whose lines are taken while it is
+        // parsed): the others as they were.
+        const size_t which = n % 4 == 3 ? 0 : 1;
+        write_file(paths[which], edited);
+        write_file(paths[1 - which], text);
         const std::string held = load_error(load_poses, paths, pool);
         EXPECT_EQ(held, load_error(load_poses_streamed, paths, pool)) << name << "\n" << edited;
         errors += held != "no error";
@@ -609,7 +613,11 @@ TEST(PoseStream, AsciiPosesAreCheckedAcrossChunks) {
         expect_same_keyframes(paths);  // the text decoder's keyframes, chunk after chunk
     }
     auto verdicts = [&](const std::string& edited, const char* what) {
-        write_file(paths[1], edited);
+        // Pose 1 edited, or every fourth time pose 0 (whose lines are taken while it is
+        // parsed): the others as they were.
+        const size_t which = n % 4 == 3 ? 0 : 1;
+        write_file(paths[which], edited);
+        write_file(paths[1 - which], text);
         const std::string held = load_error(load_poses, paths, pool);
         EXPECT_EQ(held, load_error(load_poses_streamed, paths, pool)) << what;
         return held;
