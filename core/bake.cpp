@@ -21,13 +21,30 @@ std::vector<KeyUse> key_uses(const BakeContext& context) {
 
 std::vector<KeyUse> key_uses(const BakeContext& context, size_t keys) {
     std::vector<KeyUse> uses(keys);
+    // A keyframe's frames are one span while the frame times go forward. Where they go back
+    // (a turntable's animation starting again), a keyframe not used by the frame just before
+    // starts a new span: dropped after the last pass's frames, read again for the next one,
+    // so that a looping sequence is held a window at a time too.
+    int64_t previous = -1, went_back = -1;  // the last frame taken, the last that went back
+    double previous_time = 0;
     for (int64_t f = context.range.first; f < context.range.last; ++f) {
         if (context.skip && context.skip(f)) continue;
-        for (const KeyWeight& kw : frame_weights(context, f).weights) {
+        const FrameWeights frame = frame_weights(context, f);
+        if (previous >= 0 && frame.time < previous_time) went_back = f;
+        for (const KeyWeight& kw : frame.weights) {
             KeyUse& u = uses.at(kw.key);
-            if (u.first < 0) u.first = f;
+            if (u.first < 0) {
+                u.first = f;
+                u.spans.push_back({f, f});
+            } else if (u.last != previous && went_back > u.last) {
+                u.spans.push_back({f, f});
+            } else {
+                u.spans.back()[1] = f;
+            }
             u.last = f;
         }
+        previous = f;
+        previous_time = frame.time;
     }
     return uses;
 }

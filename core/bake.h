@@ -39,7 +39,8 @@ BakeTimings bake(const BakeContext& context, Backend& backend, FrameSink& sink,
 // and the scheme's weights at it.
 FrameWeights frame_weights(const BakeContext& context, int64_t f);
 
-// The frames of context.range (less those context.skip skips) that use each keyframe.
+// The frames of context.range (less those context.skip skips) that use each keyframe, in
+// spans that start again where the frame times go back (KeyUse::spans).
 std::vector<KeyUse> key_uses(const BakeContext& context);
 // The same for `keys` keyframes, whatever context.poses holds (before the poses are read).
 std::vector<KeyUse> key_uses(const BakeContext& context, size_t keys);

@@ -5,7 +5,10 @@
 // first frame that needs it comes, reads the next one ahead on its worker while the current
 // frames are blended, and drops each one after the last frame that needs it. A sequence of
 // any length is baked holding the scheme's support (bezier2: 3 keyframes, catmull-rom: 4),
-// plus the one read ahead; pose 0 stays in the pose set and is never copied.
+// plus the one read ahead; pose 0 stays in the pose set and is never copied. A looping
+// animation (a turntable that plays it several times) holds it a window at a time too: each
+// keyframe is dropped after its frames of one pass and read again for the next.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -18,9 +21,13 @@
 namespace kb {
 
 // The frames that use keyframe k: the first and the last (frame numbers); first < 0 when no
-// frame of the bake does.
+// frame of the bake does. `spans`, when set, splits [first, last] into the runs the window
+// holds the keyframe for, in order: it is dropped after each and read again for the next
+// (key_uses starts a run where the frame times go back, a looping animation, and the
+// keyframe was not used by the frame before). Unset: one run, [first, last].
 struct KeyUse {
     int64_t first = -1, last = -1;
+    std::vector<std::array<int64_t, 2>> spans;
 };
 
 class KeyWindow final : public KeyFrames {
@@ -54,24 +61,31 @@ private:
     struct Slot {
         std::vector<float> positions, colors;
     };
+    // A run of frames [first, last] that use keyframe `key`.
+    struct Span {
+        size_t key = 0;
+        int64_t first = 0, last = 0;
+    };
     std::unique_ptr<Slot> take_slot();
-    void read_now(size_t k);
+    void read_now(size_t k, size_t span);
     void collect_ahead();  // the read ahead has finished: its key becomes resident
     void start_ahead();
-    void became_resident(size_t k);
+    void became_resident(size_t k, size_t span);
+    size_t span_at(size_t k, int64_t f) const;  // keyframe k's span that holds frame f
     void drop(size_t k);
 
     const PoseSet& poses_;
     Backend& backend_;
-    std::vector<KeyUse> uses_;
+    std::vector<Span> spans_;                   // every keyframe's, by keyframe, then frame
+    std::vector<size_t> first_span_;            // per keyframe: its first in spans_ (p: the end)
     std::vector<std::unique_ptr<Slot>> slots_;  // per keyframe; null: not held
     std::vector<bool> held_;                    // per keyframe (pose 0 has no slot)
-    std::vector<bool> done_;                    // per keyframe: read and dropped, or never used
+    std::vector<size_t> held_for_;              // per keyframe held: the span it was read for
     std::vector<std::unique_ptr<Slot>> spare_;  // dropped slots, reused (never freed)
-    std::vector<size_t> by_first_, by_last_;    // the used keyframes in order of first, last use
+    std::vector<size_t> by_first_, by_last_;    // the spans in order of first, last frame
     size_t next_first_ = 0, next_last_ = 0;     // positions in them
     int64_t frame_ = -1;                        // the frame entered last
-    std::optional<size_t> ahead_;               // the keyframe the worker is reading
+    std::optional<size_t> ahead_;               // the span whose keyframe the worker is reading
     std::unique_ptr<Slot> ahead_slot_;
     size_t reads_ = 0, peak_ = 0, resident_ = 0, slots_made_ = 0;
     WorkerThread worker_;  // last: destroyed (joined) before the slots it may be filling

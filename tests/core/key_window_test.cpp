@@ -124,7 +124,7 @@ TEST(KeyWindow, DropsAfterTheLastUseAndReadsTheNextAhead) {
     auto backend = make_cpu_backend(streamed, pool);
     // Frames 0-1 use keys 0,1; frames 2-3 use 1,2; frame 4 uses 5.
     std::vector<KeyUse> uses(6);
-    uses[0] = {0, 1}, uses[1] = {0, 3}, uses[2] = {2, 3}, uses[5] = {4, 4};
+    uses[0] = {0, 1, {}}, uses[1] = {0, 3, {}}, uses[2] = {2, 3, {}}, uses[5] = {4, 4, {}};
     KeyWindow w(streamed, *backend, uses);
     w.enter(0, {{0, 0.5}, {1, 0.5}});
     EXPECT_EQ(w.positions(1)[0], held.positions[1][0]);
@@ -139,6 +139,108 @@ TEST(KeyWindow, DropsAfterTheLastUseAndReadsTheNextAhead) {
     std::vector<size_t> want = {1, 2, 5};
     EXPECT_EQ(source->reads, want) << "keys 3 and 4 are never used, so never read";
     EXPECT_LE(w.peak(), 3u);
+}
+
+// A turntable that plays the animation several times (render --turntable N --animate): the
+// frame times go back to 0 each pass, and each pass holds the window, not every keyframe
+// (reading the keyframes again), with the frames a held set gives.
+TEST(KeyWindow, ALoopingAnimationIsHeldAWindowAtATime) {
+    const size_t p = 23, m = 30;
+    PoseSet held = random_poses(p, m, true);
+    ThreadPool pool(2);
+    Timeline tl = make_timeline(p, 0, {}, 30);
+    const int64_t count = tl.frame_count(), passes = 3;
+    for (Scheme scheme : all_schemes()) {
+        auto looping = [&](int64_t f) {
+            const double t = tl.frame_time(f % count);
+            return FrameWeights{t, scheme_weights(scheme, tl.key_times, t)};
+        };
+        std::shared_ptr<CountingSource> source;
+        PoseSet streamed = counted(held, source);
+        auto a = make_cpu_backend(held, pool);
+        auto b = make_cpu_backend(streamed, pool);
+        Frames want(m), got(m);
+        const FrameRange all{0, passes * count};
+        bake(BakeContext{held, tl, scheme, all, looping}, *a, want);
+        BakeTimings t = bake(BakeContext{streamed, tl, scheme, all, looping}, *b, got);
+        const std::string name = scheme_name(scheme);
+        ASSERT_EQ(got.index, want.index) << name;
+        EXPECT_EQ(got.positions, want.positions) << name;
+        EXPECT_EQ(got.colors, want.colors) << name;
+        if (scheme == Scheme::bezier) {  // every keyframe at once
+            EXPECT_LE(t.keys_peak, p) << name;
+            continue;
+        }
+        EXPECT_LE(t.keys_peak, scheme_support(scheme, p) + 1) << name;
+        // Each keyframe but pose 0 read once a pass.
+        std::multiset<size_t> reads(source->reads.begin(), source->reads.end());
+        for (size_t k = 1; k < p; ++k)
+            EXPECT_EQ(reads.count(k), size_t(passes)) << name << " key " << k;
+        EXPECT_EQ(t.keys_read, size_t(passes) * (p - 1)) << name;
+    }
+}
+
+// The spans key_uses gives: one per keyframe while the times go forward (frames skipped
+// or not), a new one after the times go back for a keyframe the frame before did not use.
+TEST(KeyWindow, KeyUsesStartASpanWhereTheTimesGoBack) {
+    const size_t p = 9;
+    PoseSet none;
+    Timeline tl = make_timeline(p, 0, {}, 30);
+    const int64_t count = tl.frame_count();
+    BakeContext forward{none, tl, Scheme::bezier2, {0, count}};
+    forward.skip = [](int64_t f) { return f % 3 == 1; };
+    for (const KeyUse& u : key_uses(forward, p)) {
+        ASSERT_GE(u.first, 0);
+        ASSERT_EQ(u.spans.size(), 1u);
+        EXPECT_EQ(u.spans[0][0], u.first);
+        EXPECT_EQ(u.spans[0][1], u.last);
+    }
+    BakeContext loop{none, tl, Scheme::bezier2, {0, 2 * count}};
+    loop.frame_at = [&](int64_t f) {
+        const double t = tl.frame_time(f % count);
+        return FrameWeights{t, scheme_weights(Scheme::bezier2, tl.key_times, t)};
+    };
+    const std::vector<KeyUse> uses = key_uses(loop, p);
+    for (size_t k = 0; k < p; ++k) {
+        ASSERT_EQ(uses[k].spans.size(), 2u) << "key " << k;
+        // The second pass's span is the first's, a pass later.
+        EXPECT_EQ(uses[k].spans[1][0], uses[k].spans[0][0] + count) << "key " << k;
+        EXPECT_EQ(uses[k].spans[1][1], uses[k].spans[0][1] + count) << "key " << k;
+        EXPECT_EQ(uses[k].first, uses[k].spans[0][0]);
+        EXPECT_EQ(uses[k].last, uses[k].spans[1][1]);
+    }
+}
+
+// Spans given by hand: a keyframe dropped after its first span and read again for its
+// second; a span whose frames never come (all repeated) is passed over.
+TEST(KeyWindow, AKeyframeIsReadAgainForItsNextSpan) {
+    PoseSet held = random_poses(4, 4, false);
+    std::shared_ptr<CountingSource> source;
+    PoseSet streamed = counted(held, source);
+    ThreadPool pool(1);
+    auto backend = make_cpu_backend(streamed, pool);
+    std::vector<KeyUse> uses(4);
+    uses[1] = {0, 5, {{0, 1}, {4, 5}}};
+    uses[2] = {2, 3, {}};
+    uses[3] = {2, 5, {{2, 2}, {5, 5}}};
+    KeyWindow w(streamed, *backend, uses);
+    w.enter(0, {{1, 1.0}});
+    w.enter(1, {{1, 1.0}});
+    w.enter(2, {{2, 0.5}, {3, 0.5}});
+    EXPECT_THROW(w.positions(1), std::logic_error) << "key 1 dropped after frame 1";
+    w.enter(3, {{2, 1.0}});
+    EXPECT_THROW(w.positions(3), std::logic_error) << "key 3 dropped after frame 2";
+    w.enter(4, {{1, 1.0}});
+    EXPECT_EQ(w.positions(1)[2], held.positions[1][2]);
+    w.enter(5, {{1, 0.5}, {3, 0.5}});
+    EXPECT_EQ(w.positions(3)[1], held.positions[3][1]);
+    std::multiset<size_t> reads(source->reads.begin(), source->reads.end());
+    EXPECT_EQ(reads.count(1), 2u);
+    EXPECT_EQ(reads.count(2), 1u);
+    EXPECT_EQ(reads.count(3), 2u);
+    EXPECT_LE(w.peak(), 3u);
+    EXPECT_THROW(KeyWindow(streamed, *backend, {{}, {0, 5, {{4, 5}, {0, 1}}}, {}, {}}),
+                 std::invalid_argument);
 }
 
 // A long sequence allocates keyframe arrays for the window only, once: the dropped ones
