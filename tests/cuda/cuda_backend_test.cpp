@@ -286,6 +286,47 @@ TEST(CudaBackendGpu, TheRingOfAStreamedSetAgreesOverASequenceLongerThanTheWindow
         }
 }
 
+// A turntable that plays the animation three times (render --turntable N --animate): each
+// keyframe leaves the ring after its pass and enters it again for the next, so the ring
+// stays within the window; a set without colours (no colour buffers in the ring), against
+// the CPU's frames from the held set.
+TEST(CudaBackendGpu, ALoopingSequenceStaysWithinTheRing) {
+    KB_NEED_GPU();
+    struct Frames : FrameSink {
+        std::vector<std::vector<float>> positions;
+        size_t m = 0;
+        void write_frame(const Frame& f) override {
+            positions.emplace_back(f.positions, f.positions + 3 * m);
+        }
+    };
+    PoseSet held = random_poses(23, 5000, false);
+    PoseSet streamed = stream_from_memory(held);
+    ThreadPool pool(4);
+    Timeline timeline = make_timeline(held.keyframe_count(), 0, {}, 30);
+    const int64_t count = timeline.frame_count();
+    for (Scheme scheme : all_schemes()) {
+        auto looping = [&](int64_t f) {
+            const double t = timeline.frame_time(f % count);
+            return FrameWeights{t, scheme_weights(scheme, timeline.key_times, t)};
+        };
+        auto cpu = make_cpu_backend(held, pool);
+        CudaBackend gpu(streamed, CudaOptions());
+        Frames want, got;
+        want.m = got.m = held.vertex_count();
+        FrameRange all{0, 3 * count};
+        bake(BakeContext{held, timeline, scheme, all, looping}, *cpu, want);
+        bake(BakeContext{streamed, timeline, scheme, all, looping}, gpu, got);
+        ASSERT_EQ(got.positions.size(), want.positions.size());
+        for (size_t f = 0; f < want.positions.size(); ++f) {
+            expect_agree(got.positions[f], want.positions[f],
+                         std::string(scheme_name(scheme)) + " frame " + std::to_string(f));
+            if (HasFailure()) return;
+        }
+        EXPECT_LE(gpu.transfers().ring_peak, scheme_support(scheme, held.keyframe_count()) + 1)
+            << scheme_name(scheme);
+    }
+}
+
 TEST(CudaBackendGpu, PosesThatDoNotFitThrowCudaMemoryError) {
     KB_NEED_GPU();
     PoseSet poses = random_poses(3, 100000, false);
