@@ -102,7 +102,7 @@ void ThreadPool::run_ordered(size_t items, const std::function<void(size_t, size
     std::condition_variable turn;
     size_t next = 0, given = 0;  // items [0, given) have been given
     bool first_done = !first, failed = false;
-    size_t failed_at = SIZE_MAX;  // the earliest item that threw (0 for `first`, items + 1)
+    size_t failed_at = SIZE_MAX;  // the earliest step that threw: 0 `first`, i + 1 item i
     std::exception_ptr error;
     auto fail = [&](size_t at) {
         std::lock_guard lock(mutex);
