@@ -404,8 +404,9 @@ void CudaBackend::key_entered(size_t k) {
     } catch (...) {
         cudaStreamSynchronize(d.copy_stream);
         if (uploaded) cudaEventDestroy(uploaded);
-        d.free_positions.push_back(positions);
+        if (positions) d.free_positions.push_back(positions);
         if (colors) d.free_colors.push_back(colors);
+        cudaGetLastError();  // thrown here: not for the next launch to report under its name
         throw;
     }
     d.positions[k] = positions;
