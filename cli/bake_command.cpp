@@ -264,7 +264,7 @@ nlohmann::json bake_once(const BakeFlags& s, PoseSet* given_poses, const RunHook
         if (check_later && plan.format->blended) unread = unread_poses(s, scheme, paths.size());
         // Streamed: outputs made of blended frames read the keyframes as the window needs
         // them (core/key_window.h); glTF reads each once as it writes its morph target
-        // (twice with --compress), a batch on the pool at a time.
+        // (twice with --compress), one per pool thread at a time.
         read = load_slice_poses(paths, pool, warnings, unread, sink && sink->holds_commits());
     }
     PoseSet& poses = given_poses ? *given_poses : read;
