@@ -147,7 +147,9 @@ RenderReport run_render_job(const RenderJob& job) {
             FrameRange all = job.still           ? job.range
                              : job.turntable > 0 ? FrameRange{0, job.turntable}
                                                  : FrameRange{0, count};
-            Bounds bounds = bounds_over_frames(*job.backend, context, all, job.cancel);
+            BakeTimings framing_pass;
+            Bounds bounds =
+                bounds_over_frames(*job.backend, context, all, job.cancel, &framing_pass);
             Framing framing =
                 frame_bounds(bounds, job.view, double(job.width) / job.height, job.turntable > 0);
             report.bounds_seconds = seconds_since(start);
@@ -198,6 +200,8 @@ RenderReport run_render_job(const RenderJob& job) {
             hooks.cancel = job.cancel;
             hooks.progress = job.progress;
             BakeTimings timings = bake(context, *job.backend, sink, hooks);
+            report.keys_read = framing_pass.keys_read + timings.keys_read;
+            report.keys_peak = std::max(framing_pass.keys_peak, timings.keys_peak);
             report.blend_seconds = timings.blend;
             report.render_seconds = sink.render_seconds();
             report.encode_seconds = encoder->encode_seconds();

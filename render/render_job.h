@@ -83,6 +83,9 @@ struct RenderReport {
     size_t triangles = 0;
     int cancelled = 0;  // the signal that stopped the run, or 0
     double bounds_seconds = 0, blend_seconds = 0, render_seconds = 0, encode_seconds = 0;
+    // A streamed set's keyframe window: keyframes read (the framing pass's and the render's),
+    // the most the render held at once.
+    size_t keys_read = 0, keys_peak = 0;
 };
 
 // Runs the job. Throws InputError, UnavailableError (no usable OpenGL context), OutputError.

@@ -49,14 +49,15 @@ private:
 }  // namespace
 
 Bounds bounds_over_frames(Backend& backend, const BakeContext& context, FrameRange range,
-                          const std::atomic<int>* cancel) {
+                          const std::atomic<int>* cancel, BakeTimings* timings) {
     BakeContext frames = context;
     frames.range = range;
     frames.skip = {};
     BoundsSink sink(context.poses.vertex_count());
     BakeHooks hooks;
     hooks.cancel = cancel;
-    bake(frames, backend, sink, hooks);
+    BakeTimings t = bake(frames, backend, sink, hooks);
+    if (timings) *timings = t;
     return sink.bounds();
 }
 

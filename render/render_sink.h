@@ -45,8 +45,8 @@ private:
 
 // The bounds of frames [range) of `context` (frame_weights), each blended with the backend
 // (cheap next to drawing it) so the camera can be framed once. Consecutive frames with equal
-// weights are blended once.
+// weights are blended once. `timings`, when given, gets the bake's (the keyframes it read).
 Bounds bounds_over_frames(Backend& backend, const BakeContext& context, FrameRange range,
-                          const std::atomic<int>* cancel = nullptr);
+                          const std::atomic<int>* cancel = nullptr, BakeTimings* timings = nullptr);
 
 }  // namespace kb

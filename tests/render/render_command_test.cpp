@@ -450,6 +450,23 @@ TEST(RenderCommand, ACameraInsideTheCharacterSeesItsInsideWalls) {
     EXPECT_GT(covered, size_t(image.width * image.height) * 9 / 10);
 }
 
+// A turntable that plays the animation three times holds the keyframe window, not every
+// keyframe: each pass reads the keyframes again, the framing pass's and the frames'.
+TEST(RenderCommand, ALoopingTurntableHoldsTheKeyframeWindow) {
+    const std::string out = test::scratch_dir("render_loop");
+    // 11 keyframes, 2 s: 21 frames a pass at 10 fps.
+    nlohmann::json j = render_ok({wave_dir(), "-o", out + "/t_%04d.png", "--turntable", "63",
+                                  "--animate", "--fps", "10", "--width", "32", "--height", "32"});
+    ASSERT_TRUE(j.contains("keyframe_window")) << j.dump();
+    const nlohmann::json& w = j["keyframe_window"];
+    EXPECT_TRUE(w["streamed"].get<bool>());
+    EXPECT_EQ(w["support"].get<int>(), 3);
+    EXPECT_LE(w["held_peak"].get<int>(), 4) << w.dump();
+    // Keyframes 1 ... 10 once a pass, three passes, framing and frames.
+    EXPECT_EQ(w["read"].get<int>(), 2 * 3 * 10) << w.dump();
+    fs::remove_all(out);
+}
+
 TEST(RenderCommand, PeakMemoryDoesNotGrowWithFrameCount) {
     // 31 and 301 frames of a 20k-vertex character at 320x180: frames are encoded and written
     // as they come, so the longer run holds no more than the shorter one.
