@@ -36,9 +36,12 @@ def test_render_gives_the_cli_bytes_and_summary(pose_dir, tmp_path, name, option
     for rel in py_files:
         assert (py_dir / rel).read_bytes() == (cli_dir / rel).read_bytes(), rel
     assert summary["frames"] == expected["frames"]
-    for key in ("seconds", "peak_memory_mib"):
-        summary.pop(key, None)
-        expected.pop(key, None)
+    # The same summary, but for the timings and memory; Poses hold every keyframe, so no
+    # keyframe window streamed them (the CLI's did).
+    for s in (summary, expected):
+        for key in ("seconds", "peak_memory_mib"):
+            s.pop(key, None)
+        s["keyframe_window"] = s["keyframe_window"]["support"]
     assert json.loads(json.dumps(summary).replace(str(py_dir), str(cli_dir))) == expected
 
 
