@@ -45,10 +45,11 @@ struct GltfOptions {
 // mirrors those flags one to one and a note is read next to the command that was typed.
 // finish() reads keyframes 1 ... p-1 (held or streamed, core/pose_set.h) on the threads of
 // `pool` (null: one at a time), one per thread at a time, writing their targets in order as
-// the next ones are read, so that it holds a few keyframes, never all of them; with --compress it reads them twice (the box, then the targets). Buffer 0 is
-// streamed to the .bin, or for a .glb to a scratch file beside it, copied into the .glb
-// behind the JSON. A keyframe with a non-finite coordinate is an InputError naming it,
-// thrown before any output is final.
+// the next ones are read, so that it holds a few keyframes, never all of them; with
+// --compress it reads them twice (the box, then the targets). Buffer 0 is streamed to the
+// .bin, or for a .glb to the .glb's own temporary, put behind the JSON once it is known
+// (docs/gltf.md#memory-and-reading). A keyframe with a non-finite coordinate is an
+// InputError naming it, thrown before any output is final.
 std::unique_ptr<FrameSink> make_gltf_writer(const std::string& path, const GltfOptions& options,
                                             std::vector<std::string>* notes,
                                             ThreadPool* pool = nullptr);
