@@ -105,6 +105,52 @@ bool same(P2 a, P2 b) {
     return n == 4 || std::fabs(total - 2 * std::numbers::pi) < 1e-6;
 }
 
+// A quad that is_strictly_convex would call strictly convex, told without projecting it: at
+// every corner the turn against the quad's Newell normal N (for a quad, the cross product of
+// its diagonals), (e_in x e_out) . N, exceeds kClearly |e_in| |e_out| |N|, in squares (no
+// square root, no division). The projection onto N's plane keeps that dot product and
+// shortens the edges, so the projected turn is at least as sharp: with kClearly 1000 times
+// kStraight the verdict holds through either computation's rounding. The diagonals must be
+// well apart, so that N's direction is well defined. False says nothing: project and
+// is_strictly_convex decide, as for any polygon. Anything not finite (huge or tiny
+// coordinates over- or underflowing the squares) compares false.
+constexpr double kClearly = 1e-6;
+constexpr double kApart = 1e-3;  // sin of the angle between the diagonals, at least
+
+[[gnu::always_inline]] inline bool clearly_convex_quad(const float* positions,
+                                                       const uint32_t* idx) {
+    double p[4][3];
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k) p[i][k] = positions[3 * size_t(idx[i]) + k];
+    double d02[3], d13[3], e[4][3];
+    for (int k = 0; k < 3; ++k) {
+        d02[k] = p[2][k] - p[0][k], d13[k] = p[3][k] - p[1][k];
+        for (int i = 0; i < 4; ++i) e[i][k] = p[(i + 1) & 3][k] - p[i][k];  // edge i: i -> i+1
+    }
+    auto dot = [](const double* a, const double* b) {
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    };
+    auto cross = [](const double* a, const double* b, double* out) {
+        out[0] = a[1] * b[2] - a[2] * b[1];
+        out[1] = a[2] * b[0] - a[0] * b[2];
+        out[2] = a[0] * b[1] - a[1] * b[0];
+    };
+    double n[3];
+    cross(d02, d13, n);
+    const double nn = dot(n, n);
+    if (!(nn > kApart * kApart * dot(d02, d02) * dot(d13, d13))) return false;
+    double ee[4];
+    for (int i = 0; i < 4; ++i) ee[i] = dot(e[i], e[i]);
+    bool convex = true;
+    for (int i = 0; i < 4; ++i) {  // the corner at vertex i + 1: edge i in, edge i + 1 out
+        double c[3];
+        cross(e[i], e[(i + 1) & 3], c);
+        const double s = dot(c, n);
+        convex = convex && s > 0 && s * s > kClearly * kClearly * ee[i] * ee[(i + 1) & 3] * nn;
+    }
+    return convex;
+}
+
 class PolygonTriangulator {
 public:
     PolygonTriangulator(const float* positions, std::vector<uint32_t>& out)
@@ -207,8 +253,8 @@ std::vector<uint32_t> triangulate(const float* positions, size_t vertex_count,
         }
         if (n == 4) {  // most faces of most meshes: the same steps, unrolled, in registers
             P2 q[4];
-            project(positions, idx, 4, q);
-            if (is_strictly_convex(q, 4)) {
+            if (clearly_convex_quad(positions, idx) ||
+                (project(positions, idx, 4, q), is_strictly_convex(q, 4))) {
                 for (size_t i = 1; i < 3; ++i) {
                     const uint32_t a = idx[0], b = idx[i], c = idx[i + 1];
                     if (a == b || b == c || a == c) continue;

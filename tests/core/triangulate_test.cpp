@@ -126,6 +126,55 @@ TEST(Triangulate, Star) {
     expect_proper(star, true);
 }
 
+// A quad whose corner at position `straight` turns by sin ~ 2 h (the others by 90 degrees or
+// so), its coordinates exact in float: (0, 0) (1, -h) (2, 0) (1, 1) in the plane of axes i
+// and j, scaled by 2^e, at `offset` along the third axis, the order rotated.
+Polygon near_straight_quad(double h, size_t straight, int i, int j, int e, float offset) {
+    const double base[4][2] = {{0, 0}, {1, -h}, {2, 0}, {1, 1}};
+    Polygon p;
+    for (size_t v = 0; v < 4; ++v) {
+        const double* q = base[(v + 5 - straight) % 4];
+        float xyz[3] = {offset, offset, offset};
+        xyz[i] = float(std::ldexp(q[0], e));
+        xyz[j] = float(std::ldexp(q[1], e));
+        p.positions.insert(p.positions.end(), xyz, xyz + 3);
+        p.indices.push_back(uint32_t(v));
+    }
+    p.offsets.push_back(4);
+    return p;
+}
+
+// A quad's corner that turns by more than the straightness threshold (sin 1e-9) keeps it a
+// convex quad, a fan from its first vertex, whichever plane it lies in, at any scale; one that
+// turns by less is straight, and the quad is cut at the other diagonal. The shortcut that
+// spares most quads their projection must agree on both sides (sin 2^-29 and 2^-30).
+TEST(Triangulate, AQuadIsConvexByTheSameThresholdInAnyPlane) {
+    const std::vector<uint32_t> fan = {0, 1, 2, 0, 2, 3}, other = {3, 0, 1, 3, 1, 2};
+    for (size_t straight = 0; straight < 4; ++straight) {
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                if (i == j) continue;
+                for (int e : {-20, -3, 0, 7, 20}) {
+                    for (float offset : {0.0f, 1000.0f}) {
+                        SCOPED_TRACE(testing::Message()
+                                     << "corner " << straight << " axes " << i << j << " scale 2^"
+                                     << e << " offset " << offset);
+                        const float o = std::ldexp(offset, e);
+                        EXPECT_EQ(
+                            run(near_straight_quad(std::ldexp(1.0, -30), straight, i, j, e, o)),
+                            fan);
+                        if (straight % 2 == 1) {
+                            EXPECT_EQ(
+                                run(near_straight_quad(std::ldexp(1.0, -31), straight, i, j, e, o)),
+                                other);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 TEST(Triangulate, CollinearPointsOnEdgesGiveNoSlivers) {
     // A square with extra points on its edges: convex but not strictly; every triangle
     // should still have area.
