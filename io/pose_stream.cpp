@@ -159,37 +159,57 @@ struct PlyLayout {
     bool little_endian = false;
 };
 
+constexpr size_t kMaxPlyHeader = size_t(1) << 20;
+
+// Where the header at the start of `prefix` ends (just past the newline after an end_header
+// that begins a line), or npos when `prefix` holds no such line.
+size_t ply_header_end(std::string_view prefix) {
+    size_t at = prefix.find("end_header");
+    while (at != std::string_view::npos && at > 0 && prefix[at - 1] != '\n')
+        at = prefix.find("end_header", at + 1);
+    if (at == std::string_view::npos) return std::string_view::npos;
+    const size_t nl = prefix.find('\n', at);
+    return nl == std::string_view::npos ? nl : nl + 1;
+}
+
+std::optional<PlyLayout> binary_ply_layout_of(std::string header, uint64_t file_size);
+
 // Nothing for a file that is not such a PLY (ASCII, a list before the faces, no face
 // element, no end_header in the first MiB): it is then read whole.
 std::optional<PlyLayout> binary_ply_layout(const Fd& file) {
     if (!file.size) return std::nullopt;
-    const int fd = file.fd;
-    PlyLayout layout;
-    layout.size = *file.size;
-    constexpr size_t kMaxHeader = size_t(1) << 20;
-    std::string& h = layout.header;
+    std::string h;
     size_t end = std::string::npos;
-    for (size_t have = 0; have < kMaxHeader && end == std::string::npos;) {
-        const size_t want = std::min<size_t>(std::max<size_t>(4096, have), kMaxHeader - have);
+    for (size_t have = 0; have < kMaxPlyHeader && end == std::string::npos;) {
+        const size_t want = std::min<size_t>(std::max<size_t>(4096, have), kMaxPlyHeader - have);
         h.resize(have + want);
-        ssize_t got = ::pread(fd, h.data() + have, want, off_t(have));
+        ssize_t got = ::pread(file.fd, h.data() + have, want, off_t(have));
         if (got <= 0) return std::nullopt;
         h.resize(have + size_t(got));
-        const size_t from = have > 16 ? have - 16 : 0;
         have = h.size();
-        size_t at = h.find("end_header", from);
-        while (at != std::string::npos && at > 0 && h[at - 1] != '\n')
-            at = h.find("end_header", at + 1);
-        if (at == std::string::npos) continue;
-        size_t nl = h.find('\n', at);
-        if (nl == std::string::npos) {
-            if (have >= layout.size) return std::nullopt;
-            continue;
-        }
-        end = nl + 1;
+        end = ply_header_end(h);
+        if (end == std::string::npos && have >= *file.size) return std::nullopt;
     }
     if (end == std::string::npos) return std::nullopt;
     h.resize(end);
+    return binary_ply_layout_of(std::move(h), *file.size);
+}
+
+// The same for a file in memory.
+std::optional<PlyLayout> binary_ply_layout(std::string_view file) {
+    const size_t end = ply_header_end(file.substr(0, kMaxPlyHeader));
+    if (end == std::string_view::npos) return std::nullopt;
+    return binary_ply_layout_of(std::string(file.substr(0, end)), file.size());
+}
+
+// The layout a PLY header (through the newline after end_header) gives a file of `size`
+// bytes.
+std::optional<PlyLayout> binary_ply_layout_of(std::string header, uint64_t file_size) {
+    PlyLayout layout;
+    layout.size = file_size;
+    layout.header = std::move(header);
+    const std::string& h = layout.header;
+    const size_t end = h.size();
     if (!h.starts_with("ply")) return std::nullopt;
 
     std::istringstream lines(h);
@@ -245,11 +265,11 @@ std::optional<PlyLayout> binary_ply_layout(const Fd& file) {
             } else {
                 ply::Type t;
                 if (!ply::parse_type(type, t) || stride > 65536) return std::nullopt;
-                const uint32_t size = uint32_t(ply::type_size(t));
+                const uint32_t bytes = uint32_t(ply::type_size(t));
                 words >> name;
-                if (is_ply_uv_name(name)) uvs.emplace_back(uint32_t(stride), size);
+                if (is_ply_uv_name(name)) uvs.emplace_back(uint32_t(stride), bytes);
                 fields.push_back({name, t, uint32_t(stride)});
-                stride += uint64_t(size);
+                stride += uint64_t(bytes);
             }
         }
     }
@@ -257,104 +277,6 @@ std::optional<PlyLayout> binary_ply_layout(const Fd& file) {
     if (!binary || !found || offset > layout.size) return std::nullopt;
     layout.faces_at = offset;
     return layout;
-}
-
-// Pose 0's face section and texture coordinates, what the other poses' are compared with.
-struct FaceBytes {
-    PlyLayout layout;
-    std::unique_ptr<char[]> bytes;  // [faces_at, size) of pose 0 (not zero-filled first)
-    size_t size = 0;
-    std::string uvs;  // the texture coordinate fields of each vertex record, in order
-};
-
-// Copies one field of `size` bytes (a PLY scalar: 1, 2, 4 or 8) with a fixed-size copy.
-inline char* copy_field(char* to, const char* from, uint32_t size) {
-    switch (size) {
-        case 8:
-            std::memcpy(to, from, 8);
-            break;
-        case 4:
-            std::memcpy(to, from, 4);
-            break;
-        case 2:
-            std::memcpy(to, from, 2);
-            break;
-        default:
-            std::memcpy(to, from, size);
-            break;
-    }
-    return to + size;
-}
-
-// The texture coordinate fields of every vertex record, in order, handed to `take(bytes,
-// n)` a chunk of records at a time; false when the file is shorter than its layout says
-// or `take` returns false (it stops there).
-template <class Take>
-bool uv_chunks(int fd, const PlyLayout& layout, Take&& take) {
-    if (layout.uv_fields.empty()) return true;
-    const size_t stride = size_t(layout.vertex_stride);
-    size_t uv_size = 0;
-    for (const auto& field : layout.uv_fields) uv_size += field.second;
-    const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
-    char* chunk = scratch(per_chunk * stride);
-    char* gathered = scratch(per_chunk * uv_size, 1);
-    for (uint64_t v = 0; v < layout.vertex_count; v += per_chunk) {
-        const size_t n = size_t(std::min<uint64_t>(per_chunk, layout.vertex_count - v));
-        if (!read_at(fd, chunk, n * stride, layout.vertices_at + v * stride)) return false;
-        char* to = gathered;
-        for (size_t i = 0; i < n; ++i)
-            for (const auto& [at, size] : layout.uv_fields)
-                to = copy_field(to, chunk + i * stride + at, size);
-        if (!take(gathered, n * uv_size)) return false;
-    }
-    return true;
-}
-
-std::optional<FaceBytes> face_bytes(const std::string& path) {
-    Fd file(path);
-    std::optional<PlyLayout> layout = binary_ply_layout(file);
-    if (!layout) return std::nullopt;
-    const size_t size = size_t(layout->size - layout->faces_at);
-    FaceBytes f{*layout, std::unique_ptr<char[]>(new char[size]), size, {}};
-    if (!read_at(file.fd, f.bytes.get(), size, layout->faces_at)) return std::nullopt;
-    if (!uv_chunks(file.fd, *layout, [&](const char* uvs, size_t n) {
-            f.uvs.append(uvs, n);
-            return true;
-        }))
-        return std::nullopt;
-    return f;
-}
-
-// True when the pose at `path` is pose 0's header, face section and per-vertex texture
-// coordinates byte for byte: its faces, texture coordinates, materials and colour properties
-// are pose 0's.
-bool same_face_bytes(const std::string& path, const FaceBytes& first,
-                     std::optional<FileStamp>& stamp) {
-    Fd file(path);
-    std::optional<PlyLayout> layout = binary_ply_layout(file);
-    if (!layout || layout->header != first.layout.header || layout->size != first.layout.size ||
-        layout->faces_at != first.layout.faces_at)
-        return false;
-    if (!same_bytes_at(file.fd, layout->faces_at, first.bytes.get(), first.size)) return false;
-    size_t at = 0;  // compared chunk by chunk, as they are read
-    if (!uv_chunks(file.fd, *layout,
-                   [&](const char* uvs, size_t n) {
-                       const bool same = n <= first.uvs.size() - at &&
-                                         std::memcmp(uvs, first.uvs.data() + at, n) == 0;
-                       at += n;
-                       return same;
-                   }) ||
-        at != first.uvs.size())
-        return false;
-    stamp = file.stamp_if_unchanged();
-    return true;
-}
-
-// The layout of the text pose `file` read from `path`, by the reader its extension picks.
-std::optional<VertexLines> text_layout(const std::string& extension, std::string_view file) {
-    if (extension == ".ply") return ascii_ply_layout(file);
-    if (extension == ".off") return ascii_off_layout(file);
-    return std::nullopt;
 }
 
 // Pose 0's whole file, then 64 zero bytes (take_vertex_lines reads 64-byte blocks), or
@@ -373,6 +295,79 @@ std::optional<WholeFile> read_whole(const std::string& path) {
     std::memset(whole.bytes.get() + size, 0, WholeFile::kPadding);
     whole.text = std::string_view(whole.bytes.get(), size);
     return whole;
+}
+
+// Pose 0 as a binary PLY read whole (read_whole's): its layout, and in its file the face
+// section and the vertex records, whose texture coordinate fields and face bytes the other
+// poses' are compared with. Pose 0 is parsed from the same bytes.
+struct FaceBytes {
+    PlyLayout layout;
+    WholeFile file;
+    const char* faces = nullptr;  // [faces_at, size) of the file
+    size_t size = 0;
+    const char* vertices = nullptr;  // the vertex records
+};
+
+std::optional<FaceBytes> face_bytes_of(WholeFile& file) {
+    std::optional<PlyLayout> layout = binary_ply_layout(file.text);
+    if (!layout) return std::nullopt;
+    // The vertex records too (binary_ply_layout_of says where the faces start, after them).
+    if (layout->vertices_at + layout->vertex_count * layout->vertex_stride > layout->faces_at)
+        return std::nullopt;
+    const char* bytes = file.text.data();
+    const size_t at = size_t(layout->faces_at), size = size_t(layout->size - layout->faces_at);
+    const char* vertices = bytes + layout->vertices_at;
+    return FaceBytes{std::move(*layout), std::move(file), bytes + at, size, vertices};
+}
+
+// True when every vertex record's texture coordinate fields in the file open at `fd`, laid
+// out as `layout`, are those of `first`, pose 0's records with that layout: read 4 MiB of
+// records at a time into the thread's buffer 0, adjacent fields compared as one.
+bool same_uv_fields(int fd, const PlyLayout& layout, const char* first) {
+    if (layout.uv_fields.empty()) return true;
+    std::vector<std::pair<uint32_t, uint32_t>> runs;  // (offset, bytes) in a record
+    for (const auto& [at, size] : layout.uv_fields)
+        if (!runs.empty() && runs.back().first + runs.back().second == at)
+            runs.back().second += size;
+        else
+            runs.emplace_back(at, size);
+    const size_t stride = size_t(layout.vertex_stride);
+    const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
+    char* chunk = scratch(per_chunk * stride);
+    for (uint64_t v = 0; v < layout.vertex_count; v += per_chunk) {
+        const size_t n = size_t(std::min<uint64_t>(per_chunk, layout.vertex_count - v));
+        if (!read_at(fd, chunk, n * stride, layout.vertices_at + v * stride)) return false;
+        const char* want = first + v * stride;
+        for (size_t i = 0; i < n; ++i)
+            for (const auto& [at, size] : runs)
+                if (std::memcmp(chunk + i * stride + at, want + i * stride + at, size) != 0)
+                    return false;
+    }
+    return true;
+}
+
+// True when the pose at `path` is pose 0's header, face section and per-vertex texture
+// coordinates byte for byte: its faces, texture coordinates, materials and colour properties
+// are pose 0's.
+bool same_face_bytes(const std::string& path, const FaceBytes& first,
+                     std::optional<FileStamp>& stamp) {
+    Fd file(path);
+    std::optional<PlyLayout> layout = binary_ply_layout(file);
+    if (!layout || layout->header != first.layout.header || layout->size != first.layout.size ||
+        layout->faces_at != first.layout.faces_at)
+        return false;
+    if (!same_bytes_at(file.fd, layout->faces_at, first.faces, first.size) ||
+        !same_uv_fields(file.fd, *layout, first.vertices))
+        return false;
+    stamp = file.stamp_if_unchanged();
+    return true;
+}
+
+// The layout of the text pose `file` read from `path`, by the reader its extension picks.
+std::optional<VertexLines> text_layout(const std::string& extension, std::string_view file) {
+    if (extension == ".ply") return ascii_ply_layout(file);
+    if (extension == ".off") return ascii_off_layout(file);
+    return std::nullopt;
 }
 
 // Pose 0 as an ASCII PLY or OFF taken line by line: its layout, its texture coordinate text
@@ -414,15 +409,6 @@ std::optional<AsciiFirst> ascii_first_of(const std::string& path, const WholeFil
 bool text_extension(const std::string& path) {
     const std::string extension = lower_extension(path);
     return extension == ".ply" || extension == ".off";
-}
-
-std::optional<AsciiFirst> ascii_first(const std::string& path) {
-    if (!text_extension(path)) return std::nullopt;
-    std::optional<WholeFile> whole = read_whole(path);
-    if (!whole) return std::nullopt;
-    std::optional<AsciiFirst> first = ascii_first_of(path, *whole);
-    if (first) first->file = std::move(whole);
-    return first;
 }
 
 // Walks the vertex lines of the text pose open at `fd` (`size` bytes, laid out as `lines`,
@@ -947,9 +933,17 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                       bool defer) {
     if (paths.empty()) throw InputError("no poses");
     const size_t p = paths.size();
-    // Pose 0's face bytes (read, not parsed), then on the pool: pose 0 parsed (task 0) while
-    // every other pose's face bytes are compared with them, one file per thread.
-    std::optional<FaceBytes> first_faces = face_bytes(paths[0]);
+    // Pose 0 read whole (a PLY or an OFF), then on the pool: pose 0 parsed from those bytes
+    // (task 0) while every other pose is compared with it, one file per thread: a binary
+    // PLY's face bytes and texture coordinate fields with pose 0's in its file, a text
+    // pose's lines with pose 0's lines.
+    std::optional<WholeFile> first_file;
+    if (text_extension(paths[0])) first_file = read_whole(paths[0]);
+    std::optional<FaceBytes> first_faces;
+    if (first_file && lower_extension(paths[0]) == ".ply") {
+        first_faces = face_bytes_of(*first_file);
+        if (first_faces) first_file.reset();
+    }
     std::shared_ptr<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
     const auto never_read = [&](size_t k) { return k < unread.size() && unread[k]; };
     // Pose 0's text file, when its lines are taken on the pool while it is parsed there too:
@@ -957,15 +951,15 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     // pose 0's lines known).
     std::optional<WholeFile> first_text;
     std::once_flag first_lines;
-    if (!first_faces && p > 1) {
+    if (first_file) {
         bool later = false;
         for (size_t k = 1; k < p && defer; ++k) later = later || never_read(k);
-        if (later) {
-            if (std::optional<AsciiFirst> a = ascii_first(paths[0]))
+        if (later)
+            if (std::optional<AsciiFirst> a = ascii_first_of(paths[0], *first_file)) {
+                a->file = std::move(first_file);
                 first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
-        } else if (text_extension(paths[0])) {
-            first_text = read_whole(paths[0]);
-        }
+            }
+        if (first_file) first_text = std::move(first_file);
     }
     // Pose 0's lines from first_text, by the first thread that needs them (the others wait).
     auto take_first_lines = [&] {
@@ -1011,7 +1005,10 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
         const size_t k = now[i];
         try {
             if (k == 0) {
-                if (first_text)
+                if (first_faces)
+                    mesh = parse_ply(first_faces->file.text.data(), first_faces->file.text.size(),
+                                     paths[0]);
+                else if (first_text)
                     mesh =
                         lower_extension(paths[0]) == ".ply"
                             ? parse_ply(first_text->text.data(), first_text->text.size(), paths[0])
@@ -1084,7 +1081,8 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     std::optional<VertexDecoder> decoder;
     if (first_faces) decoder = VertexDecoder::make(first_faces->layout, colors_blend);
     if (decoder) {  // pose 0's faces, which the keyframes' are compared with again as read
-        decoder->faces = std::move(first_faces->bytes);
+        decoder->faces.reset(new char[first_faces->size]);
+        std::memcpy(decoder->faces.get(), first_faces->faces, first_faces->size);
         decoder->faces_size = first_faces->size;
     }
     first_faces.reset();
