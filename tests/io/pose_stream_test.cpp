@@ -441,6 +441,7 @@ TEST(PoseStream, TextureCoordinatesAreComparedPastTheFirstChunk) {
     PoseSet streamed = load_poses_streamed(paths, pool, w);
     ASSERT_EQ(streamed.uvs.size(), size_t(2 * n));
     EXPECT_EQ(streamed.uvs[2 * late + 1], float(late / 480) / 480);
+    EXPECT_EQ(streamed.streamed_checked_whole, 0u);  // each checked by its bytes, every chunk
     write(paths[2], 0.3f, true);
     try {
         load_poses_streamed(paths, pool, w);
