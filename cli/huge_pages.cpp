@@ -5,7 +5,7 @@
 // fault is dear: on the development VM (THP "madvise") this took a 5 x 232k-vertex .glb bake
 // from 0.32-0.35 s to 0.21-0.23 s (docs/performance.md). Memory comes from malloc and goes back
 // with free, as the library's own operator new and delete do; only the alignment and the
-// advice differ. Small blocks are plain malloc.
+// advice differ. Blocks under 512 KiB are plain malloc.
 //
 // Linked into the keybake executable (and keybake_tests, which check it): never into the
 // Python module (it would replace operator new for the whole Python process), and left out
@@ -30,6 +30,12 @@
 namespace {
 
 constexpr size_t kHugePage = size_t(2) << 20;
+// Blocks from this size up go on huge pages, rounded up to whole ones. A 127k-vertex
+// Blender character's positions (1.5 MB), texture coordinates (1.0 MB) and face indices
+// (2.0 MB, just under 2 MiB) took 4 KiB faults at ~9 us each here: a 5-pose .glb bake
+// 67-73 -> 49-55 ms with them on huge pages, for 5 MB more at the peak (36.4 -> 41.3 MB);
+// from 256 KiB up, no faster and 3 MB more (docs/performance.md).
+constexpr size_t kHugeFrom = size_t(512) << 10;
 // Fixing the mmap threshold also fixes glibc's trim threshold at its 128 KiB default: a
 // freed block at the top of the heap (a 192 KiB staging buffer, a file's 1 MiB write buffer)
 // was given back and faulted in again by the next. Freed heap up to this much is kept.
@@ -49,10 +55,11 @@ constexpr size_t kTrimAt = size_t(64) << 20;
 void* allocate(size_t size) {
     for (;;) {
         void* p = nullptr;
-        if (size >= kHugePage) {
+        if (size >= kHugeFrom) {
             // Whole huge pages, the tail too: in small pages the tail of a 2.8 MB array
             // alone costs ~200 faults at ~16 us each here (5 x 232k bake: 5 300 faults ->
-            // 1 360, 0.16-0.19 s -> 0.13-0.14 s), for up to 2 MiB more resident per block.
+            // 1 360, 0.16-0.19 s -> 0.13-0.14 s), for up to 2 MiB more resident per block
+            // (1.5 MiB for one of 512 KiB).
             // Advice, never an error when the kernel declines it.
             const size_t whole = (size + kHugePage - 1) & ~(kHugePage - 1);
             if (whole >= size && posix_memalign(&p, kHugePage, whole) != 0) p = nullptr;

@@ -1,5 +1,6 @@
 // cli/huge_pages.cpp, keybake's operator new (linked into this test binary as into keybake):
-// large blocks start on a 2 MiB boundary and carry the kernel's huge page advice.
+// blocks of 512 KiB and more start on a 2 MiB boundary and carry the kernel's huge page
+// advice.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -51,12 +52,15 @@ TEST(HugePages, LargeBlocksStartOnAHugePageAndAreAdvisedSo) {
     EXPECT_EQ(reinterpret_cast<uintptr_t>(block.get()) % kHugePage, 0u);
     std::vector<float> positions(3 * 232000);  // a dense character's positions: 2.8 MB
     EXPECT_EQ(reinterpret_cast<uintptr_t>(positions.data()) % kHugePage, 0u);
+    std::vector<float> uvs(2 * 127089);  // a 127k-vertex character's texture coordinates: 1 MB
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(uvs.data()) % kHugePage, 0u);
     const std::string mode = thp_mode();
     if (mode.find("[madvise]") == std::string::npos && mode.find("[always]") == std::string::npos)
         GTEST_SKIP() << "transparent huge pages are off here: " << mode;
     EXPECT_EQ(smaps_field(block.get(), "THPeligible:"), 1);
     // The tail past the last whole huge page too (the block is rounded up to one).
     EXPECT_EQ(smaps_field(positions.data() + positions.size() - 1, "THPeligible:"), 1);
+    EXPECT_EQ(smaps_field(uvs.data() + uvs.size() - 1, "THPeligible:"), 1);
 }
 
 TEST(HugePages, SmallBlocksAndEveryFormOfNewAndDeleteWork) {
