@@ -465,9 +465,16 @@ TEST(OutputSafety, InterruptedPointCacheKeepsThePreviousOne) {
 }
 
 // A signal while the poses are still being read: nothing is written, and a previous output
-// stays as it was.
+// stays as it was. The poses are OBJ files, read through OpenMesh: 11 of the figure's 20k
+// vertices take about 0.4 s to load here, so that every signal lands while they are read
+// (11 binary PLY poses of 100k vertices are loaded in under 10 ms now).
 TEST(OutputSafety, SignalDuringLoadingWritesNothing) {
-    const Poses& p = figure_poses(100000);
+    Poses p;
+    p.dir = test::scratch_dir("safety_int_load_poses");
+    ASSERT_EQ(run_keybake({"bake", figure_poses(20000).dir, "-o", p.dir + "/pose_%02d.obj",
+                           "--frames", "0:11", "-q"})
+                  .code,
+              0);
     std::string dir = test::scratch_dir("safety_int_load");
     ASSERT_EQ(run_keybake(bake_args(p, dir + "/anim.glb", {"--frames", "0:2"})).code, 0);
     const auto before = contents(dir);
@@ -492,6 +499,7 @@ TEST(OutputSafety, SignalDuringLoadingWritesNothing) {
         }
     }
     fs::remove_all(dir);
+    fs::remove_all(p.dir);
 }
 
 }  // namespace
