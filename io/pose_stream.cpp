@@ -957,6 +957,7 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
         if (later)
             if (std::optional<AsciiFirst> a = ascii_first_of(paths[0], *first_file)) {
                 a->file = std::move(first_file);
+                first_file.reset();  // a moved-from optional still holds a (moved-from) file
                 first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
             }
         if (first_file) first_text = std::move(first_file);
