@@ -125,20 +125,21 @@ public:
 
     void write(AtomicFile& file, const float* positions, const float* colors) {
         const size_t m = poses_.vertex_count();
-        text_.clear();
+        text_.clear();  // appended to, never assigned: its buffer serves every frame
         switch (format_) {
             case MeshFormat::ply:
-                text_ = ply_header(colors != nullptr);
+                text_ += ply_header(colors != nullptr);
                 break;
             case MeshFormat::off:
-                text_ = std::string(poses_.has_uvs() ? "ST" : "") + (colors ? "COFF\n" : "OFF\n");
+                text_ += poses_.has_uvs() ? "ST" : "";
+                text_ += colors ? "COFF\n" : "OFF\n";
                 append_uint(text_, m);
                 text_ += ' ';
                 append_uint(text_, poses_.face_count());
                 text_ += " 0\n";
                 break;
             case MeshFormat::obj:
-                text_ = "# keybake frame\n";
+                text_ += "# keybake frame\n";
                 if (!mtl_.empty()) text_ += "mtllib " + mtl_ + "\n";
                 break;
         }
