@@ -1,5 +1,6 @@
 #include "core/triangulate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -111,11 +112,14 @@ bool same(P2 a, P2 b) {
 // square root, no division). The projection onto N's plane keeps that dot product and
 // shortens the edges, so the projected turn is at least as sharp: with kClearly 1000 times
 // kStraight the verdict holds through either computation's rounding. The diagonals must be
-// well apart, so that N's direction is well defined. False says nothing: project and
+// well apart, so that N's direction is well defined, and no edge may be much shorter than
+// the quad: the projection's differences round away an edge under about 2^-53 of its
+// neighbours (a corner there looks straight to it). False says nothing: project and
 // is_strictly_convex decide, as for any polygon. Anything not finite (huge or tiny
 // coordinates over- or underflowing the squares) compares false.
 constexpr double kClearly = 1e-6;
-constexpr double kApart = 1e-3;  // sin of the angle between the diagonals, at least
+constexpr double kApart = 1e-3;     // sin of the angle between the diagonals, at least
+constexpr double kShortest = 1e-8;  // an edge's length over the longest edge or diagonal
 
 [[gnu::always_inline]] inline bool clearly_convex_quad(const float* positions,
                                                        const uint32_t* idx) {
@@ -141,7 +145,9 @@ constexpr double kApart = 1e-3;  // sin of the angle between the diagonals, at l
     if (!(nn > kApart * kApart * dot(d02, d02) * dot(d13, d13))) return false;
     double ee[4];
     for (int i = 0; i < 4; ++i) ee[i] = dot(e[i], e[i]);
+    const double longest = std::max({ee[0], ee[1], ee[2], ee[3], dot(d02, d02), dot(d13, d13)});
     bool convex = true;
+    for (int i = 0; i < 4; ++i) convex = convex && ee[i] > kShortest * kShortest * longest;
     for (int i = 0; i < 4; ++i) {  // the corner at vertex i + 1: edge i in, edge i + 1 out
         double c[3];
         cross(e[i], e[(i + 1) & 3], c);

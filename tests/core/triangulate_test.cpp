@@ -163,7 +163,7 @@ TEST(Triangulate, AQuadIsConvexByTheSameThresholdInAnyPlane) {
                         EXPECT_EQ(
                             run(near_straight_quad(std::ldexp(1.0, -30), straight, i, j, e, o)),
                             fan);
-                        if (straight % 2 == 1) {
+                        if (straight != 0) {  // from vertex 0 ear clipping gives the fan
                             EXPECT_EQ(
                                 run(near_straight_quad(std::ldexp(1.0, -31), straight, i, j, e, o)),
                                 other);
@@ -173,6 +173,19 @@ TEST(Triangulate, AQuadIsConvexByTheSameThresholdInAnyPlane) {
             }
         }
     }
+}
+
+// Two vertices near the origin, the edge between them 2^-70 of the others: projected
+// relative to vertex 0 in double, the corners at that edge lose it (the shortcut must not
+// call the quad convex where the projection does not).
+TEST(Triangulate, AQuadWithAnEdgeFarShorterThanTheOthersIsCutAsProjected) {
+    Polygon p;
+    p.positions = {2.90612137e-21f, -1.99926242e-21f, -2.69274088e-21f, -0.600222886f,
+                   0.0902263671f,   -0.194670424f,    -0.717472076f,    0.573198318f,
+                   0.880343139f,    1.79337139e-21f,  -8.21391888e-23f, -1.06443069e-21f};
+    p.indices = {0, 1, 2, 3};
+    p.offsets.push_back(4);
+    EXPECT_EQ(run(p), (std::vector<uint32_t>{3, 0, 1, 3, 1, 2}));
 }
 
 TEST(Triangulate, CollinearPointsOnEdgesGiveNoSlivers) {
