@@ -308,16 +308,20 @@ struct FaceBytes {
     const char* vertices = nullptr;  // the vertex records
 };
 
-std::optional<FaceBytes> face_bytes_of(WholeFile& file) {
-    std::optional<PlyLayout> layout = binary_ply_layout(file.text);
+// `file` taken into its FaceBytes (and left empty) when it is such a PLY, else left alone.
+std::optional<FaceBytes> face_bytes_of(std::optional<WholeFile>& file) {
+    if (!file) return std::nullopt;
+    std::optional<PlyLayout> layout = binary_ply_layout(file->text);
     if (!layout) return std::nullopt;
     // The vertex records too (binary_ply_layout_of says where the faces start, after them).
     if (layout->vertices_at + layout->vertex_count * layout->vertex_stride > layout->faces_at)
         return std::nullopt;
-    const char* bytes = file.text.data();
+    const char* bytes = file->text.data();
     const size_t at = size_t(layout->faces_at), size = size_t(layout->size - layout->faces_at);
     const char* vertices = bytes + layout->vertices_at;
-    return FaceBytes{std::move(*layout), std::move(file), bytes + at, size, vertices};
+    FaceBytes f{std::move(*layout), std::move(*file), bytes + at, size, vertices};
+    file.reset();
+    return f;
 }
 
 // True when every vertex record's texture coordinate fields in the file open at `fd`, laid
@@ -940,10 +944,7 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     std::optional<WholeFile> first_file;
     if (text_extension(paths[0])) first_file = read_whole(paths[0]);
     std::optional<FaceBytes> first_faces;
-    if (first_file && lower_extension(paths[0]) == ".ply") {
-        first_faces = face_bytes_of(*first_file);
-        if (first_faces) first_file.reset();
-    }
+    if (lower_extension(paths[0]) == ".ply") first_faces = face_bytes_of(first_file);
     std::shared_ptr<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
     const auto never_read = [&](size_t k) { return k < unread.size() && unread[k]; };
     // Pose 0's text file, when its lines are taken on the pool while it is parsed there too:
@@ -1028,6 +1029,18 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
         }
     });
     first_text.reset();
+    // Of pose 0's binary file, only its layout and face section are kept from here: the
+    // keyframes' faces are compared with those bytes again as they are read.
+    std::optional<PlyLayout> first_layout;
+    std::unique_ptr<char[]> first_face_bytes;
+    size_t first_face_size = 0;
+    if (first_faces) {
+        first_face_size = first_faces->size;
+        first_face_bytes.reset(new char[first_face_size]);
+        std::memcpy(first_face_bytes.get(), first_faces->faces, first_face_size);
+        first_layout = std::move(first_faces->layout);
+        first_faces.reset();
+    }
     if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     // Texture files resolve against each pose's folder: a pose elsewhere is compared whole.
@@ -1080,13 +1093,12 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
 
     const bool colors_blend = all_colors && p > 1;
     std::optional<VertexDecoder> decoder;
-    if (first_faces) decoder = VertexDecoder::make(first_faces->layout, colors_blend);
+    if (first_layout) decoder = VertexDecoder::make(*first_layout, colors_blend);
     if (decoder) {  // pose 0's faces, which the keyframes' are compared with again as read
-        decoder->faces.reset(new char[first_faces->size]);
-        std::memcpy(decoder->faces.get(), first_faces->faces, first_faces->size);
-        decoder->faces_size = first_faces->size;
+        decoder->faces = std::move(first_face_bytes);
+        decoder->faces_size = first_face_size;
     }
-    first_faces.reset();
+    first_face_bytes.reset();
     std::optional<TextDecoder> text_decoder;
     if (first_ascii) {
         // Pose 0's texture coordinate text, unless the check still running needs it.
