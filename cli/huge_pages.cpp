@@ -37,7 +37,7 @@ constexpr size_t kHugePage = size_t(2) << 20;
 // from 256 KiB up, no faster and 3 MB more (docs/performance.md).
 constexpr size_t kHugeFrom = size_t(512) << 10;
 // Fixing the mmap threshold also fixes glibc's trim threshold at its 128 KiB default: a
-// freed block at the top of the heap (a 192 KiB staging buffer, a file's 1 MiB write buffer)
+// freed block at the top of the heap (a 192 KiB staging buffer, a file's write buffer)
 // was given back and faulted in again by the next. Freed heap up to this much is kept.
 constexpr size_t kTrimAt = size_t(64) << 20;
 
@@ -46,7 +46,9 @@ constexpr size_t kTrimAt = size_t(64) << 20;
 // its heap, whose advised ranges small blocks then share (a whole huge page resident for a
 // few of them). Measured on the 5 x 232k .glb bake: 0.22-0.24 s -> 0.15-0.20 s, and 1 to 3
 // MB less at the peak (docs/performance.md). The renderer sets its own (render/
-// plugin_loader.cpp: llvmpipe's buffers stay in the heap).
+// plugin_loader.cpp: llvmpipe's buffers stay in the heap). So every block from kHugeFrom up
+// (rounded up to whole huge pages) is mapped when allocated and unmapped when freed: code
+// that allocates one per frame keeps it instead (io/mesh_writers.cpp's encoder buffer).
 [[gnu::constructor]] void fixed_mmap_threshold() {
     mallopt(M_MMAP_THRESHOLD, int(kHugePage));
     mallopt(M_TRIM_THRESHOLD, int(kTrimAt));

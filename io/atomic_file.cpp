@@ -16,7 +16,9 @@ namespace kb {
 
 namespace {
 // Writes of this much or more go straight to the file; smaller ones are gathered to it. Small
-// enough that first touching it costs little (64 faults; 1 MiB took 256, ~4 ms on a VM).
+// enough that first touching it costs little (64 faults; 1 MiB took 256, ~4 ms on a VM), and
+// under the 512 KiB from which keybake's operator new gives a block its own huge-page mapping
+// (cli/huge_pages.cpp): one buffer per file, so per frame, comes from the heap.
 constexpr size_t kBufferSize = size_t(256) << 10;
 
 mode_t default_file_mode() {
