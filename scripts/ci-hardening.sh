@@ -44,7 +44,13 @@ run_asan() {
   cmake --build build-asan -j"$jobs"
   stamp "asan: ctest"
   # keybake itself (run by the CLI tests) and its renderer plugin inherit these.
-  export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+  # intercept_tls_get_addr=0: clang 14's runtime takes a thread's dynamic TLS block whose
+  # address is 16 past a page for glibc 2.19's layout and reads a header there that glibc
+  # 2.36 does not write; LeakSanitizer's scan then follows that garbage and its tracer dies
+  # of SIGSEGV at exit (a render test failed 8 runs in 20 so; 20 of 20 passed with this).
+  # Without the interception the dynamic TLS of the libraries the renderer loads is not a
+  # root of the scan: that can only add leak reports, never hide one.
+  export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:intercept_tls_get_addr=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
   export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
   export KEYBAKE_GLTF_VALIDATOR="$root/scripts/validate-gltf.sh"
