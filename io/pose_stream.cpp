@@ -410,7 +410,8 @@ std::optional<AsciiFirst> ascii_first_of(const std::string& path, const WholeFil
     return first;
 }
 
-bool text_extension(const std::string& path) {
+// A PLY or an OFF: read by keybake's own readers, from a file read whole.
+bool own_format(const std::string& path) {
     const std::string extension = lower_extension(path);
     return extension == ".ply" || extension == ".off";
 }
@@ -942,32 +943,28 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     // PLY's face bytes and texture coordinate fields with pose 0's in its file, a text
     // pose's lines with pose 0's lines.
     std::optional<WholeFile> first_file;
-    if (text_extension(paths[0])) first_file = read_whole(paths[0]);
-    std::optional<FaceBytes> first_faces;
+    if (own_format(paths[0])) first_file = read_whole(paths[0]);
+    std::optional<FaceBytes> first_faces;  // a binary PLY's, which then holds the file
     if (lower_extension(paths[0]) == ".ply") first_faces = face_bytes_of(first_file);
     std::shared_ptr<AsciiFirst> first_ascii;  // or pose 0's ASCII PLY or OFF lines
     const auto never_read = [&](size_t k) { return k < unread.size() && unread[k]; };
-    // Pose 0's text file, when its lines are taken on the pool while it is parsed there too:
-    // unless a check of the poses never read is to run while the bake does (it starts with
-    // pose 0's lines known).
-    std::optional<WholeFile> first_text;
+    // A text pose 0's lines are taken on the pool while it is parsed there too (first_file
+    // kept for both), unless a check of the poses never read is to run while the bake does:
+    // that starts with pose 0's lines known, and holds the file.
     std::once_flag first_lines;
-    if (first_file) {
-        bool later = false;
-        for (size_t k = 1; k < p && defer; ++k) later = later || never_read(k);
-        if (later)
-            if (std::optional<AsciiFirst> a = ascii_first_of(paths[0], *first_file)) {
-                a->file = std::move(first_file);
-                first_file.reset();  // a moved-from optional still holds a (moved-from) file
-                first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
-            }
-        if (first_file) first_text = std::move(first_file);
-    }
-    // Pose 0's lines from first_text, by the first thread that needs them (the others wait).
+    bool later = false;
+    for (size_t k = 1; k < p && defer; ++k) later = later || never_read(k);
+    if (first_file && later)
+        if (std::optional<AsciiFirst> a = ascii_first_of(paths[0], *first_file)) {
+            a->file = std::move(first_file);
+            first_file.reset();  // a moved-from optional still holds a (moved-from) file
+            first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
+        }
+    // Pose 0's lines from first_file, by the first thread that needs them (the others wait).
     auto take_first_lines = [&] {
         std::call_once(first_lines, [&] {
-            if (!first_text) return;
-            if (std::optional<AsciiFirst> a = ascii_first_of(paths[0], *first_text))
+            if (!first_file) return;
+            if (std::optional<AsciiFirst> a = ascii_first_of(paths[0], *first_file))
                 first_ascii = std::make_shared<AsciiFirst>(std::move(*a));
         });
     };
@@ -1010,11 +1007,11 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                 if (first_faces)
                     mesh = parse_ply(first_faces->file.text.data(), first_faces->file.text.size(),
                                      paths[0]);
-                else if (first_text)
+                else if (first_file)
                     mesh =
                         lower_extension(paths[0]) == ".ply"
-                            ? parse_ply(first_text->text.data(), first_text->text.size(), paths[0])
-                            : parse_off(first_text->text.data(), first_text->text.size(), paths[0]);
+                            ? parse_ply(first_file->text.data(), first_file->text.size(), paths[0])
+                            : parse_off(first_file->text.data(), first_file->text.size(), paths[0]);
                 else
                     mesh = first_ascii ? first_ascii->parse() : read_mesh(paths[0]);
                 return;
@@ -1028,7 +1025,7 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }
     });
-    first_text.reset();
+    first_file.reset();
     // Of pose 0's binary file, only its layout and face section are kept from here: the
     // keyframes' faces are compared with those bytes again as they are read.
     std::optional<PlyLayout> first_layout;
