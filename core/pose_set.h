@@ -26,7 +26,7 @@ public:
 };
 
 // The part of a streamed set's topology check that may end while the bake runs: the poses
-// no frame of the bake reads (a slice's), compared with pose 0's text on a thread of the
+// no frame of the bake reads (a slice's), compared with pose 0's bytes on a thread of the
 // check's own (load_slice_poses' `unread`, with `defer`). A sink commits no file before wait() says
 // true; false: some pose's bytes were not pose 0's (read whole it may still match, or not),
 // and the run is done again with every pose checked before the first frame, so it ends as a

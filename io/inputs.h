@@ -73,8 +73,9 @@ PoseSet load_poses_streamed(const std::vector<std::string>& paths, ThreadPool& p
 // reader takes as vertex records (the declared number of tokens each, pose 0's texture
 // coordinate text), whatever their values, and pose 0's bytes from the first face on, as a
 // binary PLY's values are not looked at: its topology is what is checked.
-// With `defer`, when pose 0 and they are text poses in one folder, they are compared with pose
-// 0's text while the bake runs instead (the set's later_check), as if they matched; a sink
+// With `defer`, when pose 0 is a binary PLY or a text pose and they are in its folder, they are
+// compared with pose 0's bytes (as above) while the bake runs instead (the set's
+// later_check), as if they matched; a sink
 // commits nothing until that check says so (FrameSink::holds_commits). When a pose checked
 // now differs, the poses are loaded again, every one checked now and whole, so that the error
 // is the first differing pose's.

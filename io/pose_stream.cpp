@@ -15,6 +15,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -297,6 +298,26 @@ std::optional<WholeFile> read_whole(const std::string& path) {
     return whole;
 }
 
+// The texture coordinate fields of a binary PLY's vertex records, adjacent ones as one run:
+// (offset in a record, bytes).
+std::vector<std::pair<uint32_t, uint32_t>> uv_runs(const PlyLayout& layout) {
+    std::vector<std::pair<uint32_t, uint32_t>> runs;
+    for (const auto& [at, size] : layout.uv_fields)
+        if (!runs.empty() && runs.back().first + runs.back().second == at)
+            runs.back().second += size;
+        else
+            runs.emplace_back(at, size);
+    return runs;
+}
+
+// Pose 0's texture coordinate fields, vertex v's runs at `base` + v * `stride`, one after the
+// other from `at[r]` on: in its records (at: the runs' offsets) or packed (stride: their bytes).
+struct UvRecords {
+    const char* base = nullptr;
+    size_t stride = 0;
+    std::vector<uint32_t> at;
+};
+
 // Pose 0 as a binary PLY read whole (read_whole's): its layout, and in its file the face
 // section and the vertex records, whose texture coordinate fields and face bytes the other
 // poses' are compared with. Pose 0 is parsed from the same bytes.
@@ -306,6 +327,12 @@ struct FaceBytes {
     const char* faces = nullptr;  // [faces_at, size) of the file
     size_t size = 0;
     const char* vertices = nullptr;  // the vertex records
+
+    UvRecords uvs() const {
+        UvRecords r{vertices, size_t(layout.vertex_stride), {}};
+        for (const auto& [at, bytes] : uv_runs(layout)) r.at.push_back(at);
+        return r;
+    }
 };
 
 // `file` taken into its FaceBytes (and left empty) when it is such a PLY, else left alone.
@@ -324,44 +351,83 @@ std::optional<FaceBytes> face_bytes_of(std::optional<WholeFile>& file) {
     return f;
 }
 
+// What is kept of a binary PLY pose 0 once its file is let go: its layout and face section
+// (which the keyframes' faces are compared with again as they are read) and, for a check of
+// the poses the bake does not read while it runs, its texture coordinate fields, packed.
+struct BinaryFirst {
+    PlyLayout layout;
+    std::shared_ptr<const char[]> faces;
+    size_t faces_size = 0;
+    std::unique_ptr<char[]> packed_uvs;  // or none
+
+    static std::shared_ptr<const BinaryFirst> of(const FaceBytes& f, bool with_uvs) {
+        auto b = std::make_shared<BinaryFirst>();
+        b->layout = f.layout;
+        std::shared_ptr<char[]> faces(new char[f.size]);
+        std::memcpy(faces.get(), f.faces, f.size);
+        b->faces = std::move(faces), b->faces_size = f.size;
+        const size_t stride = b->uv_bytes(), m = size_t(f.layout.vertex_count);
+        if (with_uvs && stride > 0) {
+            b->packed_uvs.reset(new char[m * stride]);
+            const auto runs = uv_runs(f.layout);
+            const size_t record = size_t(f.layout.vertex_stride);
+            for (size_t v = 0; v < m; ++v) {
+                char* to = b->packed_uvs.get() + v * stride;
+                for (const auto& [at, bytes] : runs)
+                    std::memcpy(to, f.vertices + v * record + at, bytes), to += bytes;
+            }
+        }
+        return b;
+    }
+    size_t uv_bytes() const {
+        size_t n = 0;
+        for (const auto& [at, bytes] : layout.uv_fields) n += bytes;
+        return n;
+    }
+    // Its texture coordinates, packed (only when made with them).
+    UvRecords uvs() const {
+        UvRecords r{packed_uvs.get(), uv_bytes(), {}};
+        uint32_t at = 0;
+        for (const auto& [offset, bytes] : uv_runs(layout)) r.at.push_back(at), at += bytes;
+        return r;
+    }
+};
+
 // True when every vertex record's texture coordinate fields in the file open at `fd`, laid
-// out as `layout`, are those of `first`, pose 0's records with that layout: read 4 MiB of
-// records at a time into the thread's buffer 0, adjacent fields compared as one.
-bool same_uv_fields(int fd, const PlyLayout& layout, const char* first) {
+// out as `layout`, are `first`'s (pose 0's, with that layout): read 256 KiB of records at a
+// time into the thread's buffer 0, adjacent fields compared as one.
+bool same_uv_fields(int fd, const PlyLayout& layout, const UvRecords& first) {
     if (layout.uv_fields.empty()) return true;
-    std::vector<std::pair<uint32_t, uint32_t>> runs;  // (offset, bytes) in a record
-    for (const auto& [at, size] : layout.uv_fields)
-        if (!runs.empty() && runs.back().first + runs.back().second == at)
-            runs.back().second += size;
-        else
-            runs.emplace_back(at, size);
+    const std::vector<std::pair<uint32_t, uint32_t>> runs = uv_runs(layout);
+    if (runs.size() != first.at.size() || !first.base) return false;
     const size_t stride = size_t(layout.vertex_stride);
-    const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 22) / stride);
+    const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 18) / stride);
     char* chunk = scratch(per_chunk * stride);
     for (uint64_t v = 0; v < layout.vertex_count; v += per_chunk) {
         const size_t n = size_t(std::min<uint64_t>(per_chunk, layout.vertex_count - v));
         if (!read_at(fd, chunk, n * stride, layout.vertices_at + v * stride)) return false;
-        const char* want = first + v * stride;
+        const char* want = first.base + v * first.stride;
         for (size_t i = 0; i < n; ++i)
-            for (const auto& [at, size] : runs)
-                if (std::memcmp(chunk + i * stride + at, want + i * stride + at, size) != 0)
+            for (size_t r = 0; r < runs.size(); ++r)
+                if (std::memcmp(chunk + i * stride + runs[r].first,
+                                want + i * first.stride + first.at[r], runs[r].second) != 0)
                     return false;
     }
     return true;
 }
 
-// True when the pose at `path` is pose 0's header, face section and per-vertex texture
-// coordinates byte for byte: its faces, texture coordinates, materials and colour properties
-// are pose 0's.
-bool same_face_bytes(const std::string& path, const FaceBytes& first,
-                     std::optional<FileStamp>& stamp) {
+// True when the pose at `path` is pose 0's header (`layout`), face section (`faces`, `size`
+// bytes) and per-vertex texture coordinates (`uvs`) byte for byte: its faces, texture
+// coordinates, materials and colour properties are pose 0's.
+bool same_face_bytes(const std::string& path, const PlyLayout& first, const char* faces,
+                     size_t size, const UvRecords& uvs, std::optional<FileStamp>& stamp) {
     Fd file(path);
     std::optional<PlyLayout> layout = binary_ply_layout(file);
-    if (!layout || layout->header != first.layout.header || layout->size != first.layout.size ||
-        layout->faces_at != first.layout.faces_at)
+    if (!layout || layout->header != first.header || layout->size != first.size ||
+        layout->faces_at != first.faces_at)
         return false;
-    if (!same_bytes_at(file.fd, layout->faces_at, first.faces, first.size) ||
-        !same_uv_fields(file.fd, *layout, first.vertices))
+    if (!same_bytes_at(file.fd, layout->faces_at, faces, size) ||
+        !same_uv_fields(file.fd, *layout, uvs))
         return false;
     stamp = file.stamp_if_unchanged();
     return true;
@@ -613,7 +679,7 @@ struct VertexDecoder {
     int color[4] = {-1, -1, -1, -1};  // offsets, -1: none (alpha: 1)
     bool color_bytes = false;         // uchar colours, else float
     // Pose 0's face section, [faces_at, size): compared again as each keyframe is read.
-    std::unique_ptr<char[]> faces;
+    std::shared_ptr<const char[]> faces;
     size_t faces_size = 0;
 
     static std::optional<VertexDecoder> make(const PlyLayout& layout, bool colors) {
@@ -820,19 +886,20 @@ private:
     std::vector<std::optional<FileStamp>> stamps_;  // of the poses checked by their bytes
 };
 
-// The check of text poses the bake does not read, while it runs: each compared with pose 0's
-// text (same_ascii_pose) on a thread started here and, once settle() is called, on the
-// load's pool too. The first pose whose bytes differ ends it: the run is done again with every
-// pose checked first, which says what differs (or that nothing does).
-class TextLaterCheck final : public LaterCheck {
+// The check of the poses the bake does not read, while it runs: each compared with pose 0's
+// bytes (`same`: same_ascii_pose for a text pose 0, same_face_bytes for a binary PLY) on a
+// thread started here and, once settle() is called, on the load's pool too. The first pose
+// whose bytes differ ends it: the run is done again with every pose checked first, which
+// says what differs (or that nothing does).
+class PoseLaterCheck final : public LaterCheck {
 public:
-    TextLaterCheck(std::vector<std::string> paths, std::shared_ptr<const AsciiFirst> first,
+    PoseLaterCheck(std::vector<std::string> paths, std::function<bool(const std::string&)> same,
                    ThreadPool& pool)
         : paths_(std::move(paths)),
-          first_(std::move(first)),
+          same_(std::move(same)),
           pool_(pool),
           thread_([this] { work(); }) {}
-    ~TextLaterCheck() override {
+    ~PoseLaterCheck() override {
         abandon();
         thread_.join();
     }
@@ -876,8 +943,7 @@ private:
             lock.unlock();
             bool same = false;
             try {
-                std::optional<FileStamp> stamp;
-                same = same_ascii_pose(path, *first_, stamp, Check::tokens);
+                same = same_(path);
             } catch (...) {
             }
             lock.lock();
@@ -888,9 +954,9 @@ private:
     }
 
     const std::vector<std::string> paths_;
-    // What the poses are compared with (its layout, texture coordinates and tail; its file
-    // is let go by the load, which parses it, meanwhile).
-    const std::shared_ptr<const AsciiFirst> first_;
+    // The comparison, holding what the poses are compared with (pose 0's layout, texture
+    // coordinates and tail or faces; its file is let go by the load meanwhile).
+    const std::function<bool(const std::string&)> same_;
     ThreadPool& pool_;
     mutable std::mutex mutex_;
     mutable std::condition_variable changed_;
@@ -972,23 +1038,40 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     std::exception_ptr first_error;
     std::vector<char> same_bytes(p, 0);
     std::vector<std::optional<FileStamp>> stamps(p);  // of the poses as they were checked
-    // Text poses the bake does not read, beside pose 0's folder (materials resolve there):
+    // What is kept of a binary pose 0 past this pass (its texture coordinates too when a
+    // check runs while the bake does).
+    std::shared_ptr<const BinaryFirst> first_binary;
+    if (first_faces) first_binary = BinaryFirst::of(*first_faces, later);
+    // The poses the bake does not read, beside pose 0's folder (materials resolve there):
     // checked while it runs, the others now.
     const auto folder = [](const std::string& path) {
         return std::filesystem::path(path).parent_path();
     };
     const auto deferred = [&](size_t k) {
-        return defer && first_ascii && never_read(k) && folder(paths[k]) == folder(paths[0]);
+        return defer && (first_ascii || first_binary) && never_read(k) &&
+               folder(paths[k]) == folder(paths[0]);
     };
     std::vector<std::string> later_paths;
     for (size_t k = 1; k < p; ++k)
         if (deferred(k)) later_paths.push_back(paths[k]);
     const size_t checked_later = later_paths.size();
-    std::shared_ptr<TextLaterCheck> later_check;
+    std::shared_ptr<PoseLaterCheck> later_check;
     if (!later_paths.empty()) {
+        std::function<bool(const std::string&)> same;
+        if (first_ascii)
+            same = [first =
+                        std::shared_ptr<const AsciiFirst>(first_ascii)](const std::string& path) {
+                std::optional<FileStamp> stamp;
+                return same_ascii_pose(path, *first, stamp, Check::tokens);
+            };
+        else
+            same = [first = first_binary](const std::string& path) {
+                std::optional<FileStamp> stamp;
+                return same_face_bytes(path, first->layout, first->faces.get(), first->faces_size,
+                                       first->uvs(), stamp);
+            };
         try {
-            later_check =
-                std::make_shared<TextLaterCheck>(std::move(later_paths), first_ascii, pool);
+            later_check = std::make_shared<PoseLaterCheck>(std::move(later_paths), same, pool);
         } catch (const std::system_error&) {  // no thread to be had: checked now
         }
     }
@@ -1018,26 +1101,18 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
             }
             take_first_lines();
             same_bytes[k] =
-                (first_faces && same_face_bytes(paths[k], *first_faces, stamps[k])) ||
+                (first_faces &&
+                 same_face_bytes(paths[k], first_faces->layout, first_faces->faces,
+                                 first_faces->size, first_faces->uvs(), stamps[k])) ||
                 (first_ascii && same_ascii_pose(paths[k], *first_ascii, stamps[k],
                                                 never_read(k) ? Check::tokens : Check::values));
         } catch (...) {
             if (k == 0) first_error = std::current_exception();  // else: read whole below
         }
     });
+    // Of pose 0's binary file, only first_binary is kept from here.
     first_file.reset();
-    // Of pose 0's binary file, only its layout and face section are kept from here: the
-    // keyframes' faces are compared with those bytes again as they are read.
-    std::optional<PlyLayout> first_layout;
-    std::unique_ptr<char[]> first_face_bytes;
-    size_t first_face_size = 0;
-    if (first_faces) {
-        first_face_size = first_faces->size;
-        first_face_bytes.reset(new char[first_face_size]);
-        std::memcpy(first_face_bytes.get(), first_faces->faces, first_face_size);
-        first_layout = std::move(first_faces->layout);
-        first_faces.reset();
-    }
+    first_faces.reset();
     if (first_error) std::rethrow_exception(first_error);
     if (mesh.vertex_count() == 0) throw InputError(paths[0] + ": no vertices (nothing to bake)");
     // Texture files resolve against each pose's folder: a pose elsewhere is compared whole.
@@ -1090,12 +1165,12 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
 
     const bool colors_blend = all_colors && p > 1;
     std::optional<VertexDecoder> decoder;
-    if (first_layout) decoder = VertexDecoder::make(*first_layout, colors_blend);
+    if (first_binary) decoder = VertexDecoder::make(first_binary->layout, colors_blend);
     if (decoder) {  // pose 0's faces, which the keyframes' are compared with again as read
-        decoder->faces = std::move(first_face_bytes);
-        decoder->faces_size = first_face_size;
+        decoder->faces = first_binary->faces;
+        decoder->faces_size = first_binary->faces_size;
     }
-    first_face_bytes.reset();
+    first_binary.reset();
     std::optional<TextDecoder> text_decoder;
     if (first_ascii) {
         // Pose 0's texture coordinate text, unless the check still running needs it.

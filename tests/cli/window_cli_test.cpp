@@ -271,9 +271,9 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
             nlohmann::json j =
                 run_json({"bake", in, "-o", to + "/f_%04d.ply", "--frames", frames, "--json"});
             EXPECT_EQ(j["keyframe_window"]["checked_whole"], 0) << in;
-            // The slice's text poses it does not read are checked while it bakes.
+            // The slice's poses it does not read are checked while it bakes.
             EXPECT_EQ(j["keyframe_window"]["checked_while_baking"],
-                      in != binary && std::string(frames) == "30:40" ? 6 : 0)
+                      std::string(frames) == "30:40" ? 6 : 0)
                 << in << " " << frames;
             dirs.push_back(to);
         }
@@ -433,7 +433,7 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
         nlohmann::json j = run_json(
             {"bake", in, "-o", slice + "/f_%04d.ply", "--frames", "30:40", "--json", "-q"});
         EXPECT_EQ(j["keyframe_window"]["checked_whole"], 0) << in;
-        EXPECT_EQ(j["keyframe_window"]["checked_while_baking"], in == binary ? 0 : 6) << in;
+        EXPECT_EQ(j["keyframe_window"]["checked_while_baking"], 6) << in;
         ASSERT_EQ(file_count(slice), 10u) << in;
         for (const auto& entry : fs::directory_iterator(slice))
             EXPECT_TRUE(read_file(entry.path().string()) ==
@@ -511,10 +511,13 @@ TEST(KeyframeWindow, ALatePoseWithOtherTextureCoordinatesIsExitTwo) {
     EXPECT_NE(ok.err.find("strip_26.ply"), std::string::npos) << ok.err;
     EXPECT_NE(ok.err.find("texture coordinates of vertex 120"), std::string::npos) << ok.err;
     EXPECT_EQ(file_count(out + "/ok"), 0u);
-    // The same poses with pose 26's UVs restored bake.
+    // The same poses with pose 26's UVs restored bake, the 27 poses the slice does not read
+    // compared with pose 0's faces and texture coordinates while it bakes (none read whole).
     write(in + "/strip_26.ply", 2.6f, 0.0f);
-    RunResult good = run_keybake({"bake", in, "-o", out + "/good/f_%04d.ply", "--frames", "0:2"});
-    EXPECT_EQ(good.code, 0) << good.err;
+    nlohmann::json good =
+        run_json({"bake", in, "-o", out + "/good/f_%04d.ply", "--frames", "0:2", "--json", "-q"});
+    EXPECT_EQ(good["keyframe_window"]["checked_while_baking"], 27);
+    EXPECT_EQ(good["keyframe_window"]["checked_whole"], 0);
     EXPECT_EQ(file_count(out + "/good"), 2u);
 }
 
