@@ -387,6 +387,34 @@ private:
     std::vector<std::thread> threads_;
 };
 
+// A sink that holds its commits while the poses' later check runs (PoseSet::later_check):
+// the folders of `path` that do not exist yet, which the file about to be made there makes,
+// noted in `made` to be removed again (remove_made_folders) when the check fails.
+void note_missing_folders(const std::string& path, std::vector<std::filesystem::path>& made) {
+    std::error_code ec;
+    for (std::filesystem::path d = std::filesystem::path(path).parent_path();
+         !d.empty() && d != d.parent_path() && !std::filesystem::exists(d, ec); d = d.parent_path())
+        made.push_back(d);
+}
+
+// The folders noted, deepest first, each removed when empty (its files, temporaries, gone
+// first).
+void remove_made_folders(std::vector<std::filesystem::path>& made) {
+    std::sort(made.begin(), made.end(),
+              [](const auto& a, const auto& b) { return a.native().size() > b.native().size(); });
+    std::error_code ec;
+    for (const std::filesystem::path& d : made) std::filesystem::remove(d, ec);
+    made.clear();
+}
+
+// Waits for the poses' later check, helping it (LaterCheck::settle): throws Cancelled when
+// the run is stopped meanwhile, LaterCheckFailed when the check fails.
+void settle_later(LaterCheck& later, const std::atomic<int>* cancel) {
+    if (later.settle(cancel)) return;
+    if (cancel && cancel->load()) throw Cancelled{cancel->load()};
+    throw LaterCheckFailed();
+}
+
 class FrameMeshWriter final : public FrameSink {
 public:
     FrameMeshWriter(std::optional<FramePattern> pattern, std::string path, MeshFormat format,
@@ -425,11 +453,7 @@ public:
         // folders go too, when empty.
         if (!made_.empty() && !later_->wait()) {
             committing_.clear();
-            std::sort(made_.begin(), made_.end(), [](const auto& a, const auto& b) {
-                return a.native().size() > b.native().size();
-            });
-            std::error_code ec;
-            for (const std::filesystem::path& d : made_) std::filesystem::remove(d, ec);
+            remove_made_folders(made_);
         }
     }
 
@@ -446,7 +470,7 @@ public:
             if (!later_->wait()) throw LaterCheckFailed();  // nothing to keep
             later_.reset(), made_.clear();  // passed: the frames from here on as without it
         }
-        if (later_) note_folders(path);
+        if (later_) note_missing_folders(path, made_);
         auto file = std::make_unique<AtomicFile>(path);
         encoder_->write(*file, frame.positions, frame.colors);
         file->flush_and_release();
@@ -506,21 +530,9 @@ private:
         return name;
     }
 
-    // Notes the folders of `path` that do not exist (AtomicFile is about to make them).
-    void note_folders(const std::string& path) {
-        std::error_code ec;
-        for (std::filesystem::path d = std::filesystem::path(path).parent_path();
-             !d.empty() && d != d.parent_path() && !std::filesystem::exists(d, ec);
-             d = d.parent_path())
-            made_.push_back(d);
-    }
-
-    // Waits for the poses' later check, if any, helping it: throws Cancelled when the run is
-    // stopped meanwhile, LaterCheckFailed when the check fails.
+    // Waits for the poses' later check, if any, helping it (settle_later).
     void settle() {
-        if (!later_ || later_->settle(cancel_)) return;
-        if (cancel_ && cancel_->load()) throw Cancelled{cancel_->load()};
-        throw LaterCheckFailed();
+        if (later_) settle_later(*later_, cancel_);
     }
 
     struct Commit {
@@ -566,8 +578,22 @@ class Pc2Writer final : public FrameSink {
 public:
     explicit Pc2Writer(std::string path) : path_(std::move(path)) {}
 
+    // Its two files are committed at the end, once the poses' later check has passed.
+    bool holds_commits() const override { return true; }
+
+    ~Pc2Writer() override {
+        // The check failed (or the run stopped): the temporaries go, then the folders they made.
+        if (!made_.empty() && !later_->wait()) {
+            rest_.reset(), cache_.reset();
+            remove_made_folders(made_);
+        }
+    }
+
     void begin(const BakeContext& context) override {
         const PoseSet& poses = context.poses;
+        later_ = poses.later_check;
+        cancel_ = context.cancel;
+        if (later_) note_missing_folders(path_, made_);  // the rest mesh's folder too
         rest_ = std::make_unique<AtomicFile>(pc2_rest_mesh_path(path_));
         std::string texture;  // the rest mesh keeps the UVs and names the texture(s)
         const std::string dir = std::filesystem::path(rest_->path()).parent_path().string();
@@ -597,6 +623,7 @@ public:
     }
 
     void finish() override {
+        if (later_) settle_later(*later_, cancel_);
         rest_->commit();
         cache_->commit();
         outputs_ = {cache_->path(), rest_->path()};
@@ -609,6 +636,9 @@ private:
     std::unique_ptr<AtomicFile> rest_, cache_;
     size_t vertices_ = 0;
     std::vector<std::string> outputs_;
+    std::shared_ptr<LaterCheck> later_;  // the poses' check still running, or null
+    const std::atomic<int>* cancel_ = nullptr;
+    std::vector<std::filesystem::path> made_;  // folders made while it ran
 };
 
 }  // namespace

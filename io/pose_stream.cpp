@@ -393,6 +393,19 @@ struct BinaryFirst {
     }
 };
 
+// True when the n bytes at a and b are equal: inline, 8 bytes at a time (a record's few
+// texture coordinate bytes, where a call to memcmp would cost more than the compare).
+inline bool same_few_bytes(const char* a, const char* b, uint32_t n) {
+    for (; n >= 8; a += 8, b += 8, n -= 8) {
+        uint64_t x, y;
+        std::memcpy(&x, a, 8), std::memcpy(&y, b, 8);
+        if (x != y) return false;
+    }
+    for (; n > 0; ++a, ++b, --n)
+        if (*a != *b) return false;
+    return true;
+}
+
 // True when every vertex record's texture coordinate fields in the file open at `fd`, laid
 // out as `layout`, are `first`'s (pose 0's, with that layout): read 256 KiB of records at a
 // time into the thread's buffer 0, adjacent fields compared as one.
@@ -409,8 +422,8 @@ bool same_uv_fields(int fd, const PlyLayout& layout, const UvRecords& first) {
         const char* want = first.base + v * first.stride;
         for (size_t i = 0; i < n; ++i)
             for (size_t r = 0; r < runs.size(); ++r)
-                if (std::memcmp(chunk + i * stride + runs[r].first,
-                                want + i * first.stride + first.at[r], runs[r].second) != 0)
+                if (!same_few_bytes(chunk + i * stride + runs[r].first,
+                                    want + i * first.stride + first.at[r], runs[r].second))
                     return false;
     }
     return true;

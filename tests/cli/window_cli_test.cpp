@@ -140,7 +140,7 @@ TEST(KeyframeWindow, ALateDifferentPoseIsExitTwoWithNothingWritten) {
     for (const std::vector<std::string>& extra :
          std::vector<std::vector<std::string>>{{"-o", out + "/whole/f_%04d.ply"},
                                                {"-o", out + "/slice/f_%04d.ply", "--frames", "0:3"},
-                                               {"-o", out + "/anim.pc2", "--frames", "0:3"}}) {
+                                               {"-o", out + "/pc2/anim.pc2", "--frames", "0:3"}}) {
         std::vector<std::string> args = {"bake", in};
         args.insert(args.end(), extra.begin(), extra.end());
         RunResult r = run_keybake(args);
@@ -150,7 +150,8 @@ TEST(KeyframeWindow, ALateDifferentPoseIsExitTwoWithNothingWritten) {
     }
     EXPECT_EQ(file_count(out + "/whole"), 0u);
     EXPECT_EQ(file_count(out + "/slice"), 0u);
-    EXPECT_FALSE(fs::exists(out + "/anim.pc2"));
+    // The PC2 slice checked pose 37 while it baked: not even the folder it made is left.
+    EXPECT_FALSE(fs::exists(out + "/pc2"));
 }
 
 // A pose written another way (ASCII PLY, its own header) is read whole and compared by
@@ -389,7 +390,7 @@ TEST(KeyframeWindow, TextPosesBakeTheFramesOfBinaryOnes) {
 // A pose no frame of a slice reads has its topology checked, not its values (what a binary
 // PLY's check always was): with an x that does not read (nan) it is exit 2 naming it for a
 // whole run and for a slice that reads it, while a slice that never reads it bakes the frames
-// it bakes without it (per-frame meshes, checked while baking; PC2, checked first). A vertex
+// it bakes without it (per-frame meshes and PC2, checked while baking). A vertex
 // line with a value more is no vertex record: exit 2 for that slice too, as the whole run.
 TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
     const auto [binary, ply, off] = write_three_forms("window_values");
@@ -398,6 +399,9 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
         run_keybake({"bake", binary, "-o", out + "/ref/f_%04d.ply", "--frames", "30:40", "-q"});
     ASSERT_EQ(ref.code, 0) << ref.err;
     ASSERT_EQ(file_count(out + "/ref"), 10u);
+    RunResult ref_pc2 =
+        run_keybake({"bake", binary, "-o", out + "/ref.pc2", "--frames", "30:40", "-q"});
+    ASSERT_EQ(ref_pc2.code, 0) << ref_pc2.err;
     for (const std::string& in : {binary, ply, off}) {
         const std::string pose = in + (in == off ? "/p_002.off" : "/p_002.ply");
         const std::string good = read_file(pose);
@@ -440,10 +444,11 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
                         read_file(out + "/ref/" + entry.path().filename().string()))
                 << in << " " << entry.path();
         fs::remove_all(slice);
-        RunResult pc2 =
-            run_keybake({"bake", in, "-o", out + "/slice.pc2", "--frames", "30:40", "-q"});
-        EXPECT_EQ(pc2.code, 0) << in << ": " << pc2.err;
-        EXPECT_TRUE(fs::exists(out + "/slice.pc2")) << in;
+        // PC2 commits its file once that check has passed too: the same samples.
+        nlohmann::json pc2 =
+            run_json({"bake", in, "-o", out + "/slice.pc2", "--frames", "30:40", "--json", "-q"});
+        EXPECT_EQ(pc2["keyframe_window"]["checked_while_baking"], 6) << in;
+        EXPECT_TRUE(read_file(out + "/slice.pc2") == read_file(out + "/ref.pc2")) << in;
         fs::remove(out + "/slice.pc2");
         // glTF reads every keyframe for its morph targets, a slice's too.
         RunResult glb =
