@@ -105,7 +105,8 @@ std::vector<bool> unread_poses(const BakeFlags& s, Scheme scheme, size_t keys) {
 }
 
 // A run whose check of the poses it does not read found one not as pose 0 (or had not
-// ended when the run failed, and then did): done again, every pose checked first.
+// ended when the run failed, and then did): done again, every pose checked first (those it
+// does not read for their topology, as a slice checks them).
 struct CheckAgain {};
 
 // The run once the poses are read: what is checked before the bake, the bake, the summary.
@@ -259,13 +260,15 @@ nlohmann::json bake_once(const BakeFlags& s, PoseSet* given_poses, const RunHook
         if (plan.format->companion) own.push_back(plan.format->companion(s.output));
         const std::vector<std::string> paths = input_paths(s.inputs, s.ext, own);
         // The poses no frame weighs, when the output is made of blended frames (glTF reads
-        // every keyframe for its morph targets).
+        // every keyframe for its morph targets): checked for their topology only, while the
+        // bake runs when the sink holds its commits (not when the run is done again).
         std::vector<bool> unread;
-        if (check_later && plan.format->blended) unread = unread_poses(s, scheme, paths.size());
+        if (!s.dry_run && plan.format->blended) unread = unread_poses(s, scheme, paths.size());
         // Streamed: outputs made of blended frames read the keyframes as the window needs
         // them (core/key_window.h); glTF reads each once as it writes its morph target
         // (twice with --compress), one per pool thread at a time.
-        read = load_slice_poses(paths, pool, warnings, unread, sink && sink->holds_commits());
+        read = load_slice_poses(paths, pool, warnings, unread,
+                                check_later && sink && sink->holds_commits());
     }
     PoseSet& poses = given_poses ? *given_poses : read;
     try {

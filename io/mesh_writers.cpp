@@ -619,6 +619,8 @@ public:
     }
 
     void write_frame(const Frame& frame) override {
+        // The poses' check failed already: the run is done again, without writing the rest.
+        if (later_ && later_->done() && !later_->wait()) throw LaterCheckFailed();
         cache_->write(frame.positions, vertices_ * 12);
     }
 

@@ -1060,9 +1060,14 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     const auto folder = [](const std::string& path) {
         return std::filesystem::path(path).parent_path();
     };
+    // (A binary pose of another size than pose 0 cannot match its bytes: checked now.)
     const auto deferred = [&](size_t k) {
-        return defer && (first_ascii || first_binary) && never_read(k) &&
-               folder(paths[k]) == folder(paths[0]);
+        if (!defer || !(first_ascii || first_binary) || !never_read(k) ||
+            folder(paths[k]) != folder(paths[0]))
+            return false;
+        std::error_code ec;
+        return !first_binary ||
+               std::filesystem::file_size(paths[k], ec) == first_binary->layout.size;
     };
     std::vector<std::string> later_paths;
     for (size_t k = 1; k < p; ++k)

@@ -402,6 +402,14 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
     RunResult ref_pc2 =
         run_keybake({"bake", binary, "-o", out + "/ref.pc2", "--frames", "30:40", "-q"});
     ASSERT_EQ(ref_pc2.code, 0) << ref_pc2.err;
+    // The ten frames in `dir` are the reference's, byte for byte.
+    auto expect_ref_frames = [&](const std::string& dir, const std::string& in) {
+        ASSERT_EQ(file_count(dir), 10u) << in;
+        for (const auto& entry : fs::directory_iterator(dir))
+            EXPECT_TRUE(read_file(entry.path().string()) ==
+                        read_file(out + "/ref/" + entry.path().filename().string()))
+                << in << " " << entry.path();
+    };
     for (const std::string& in : {binary, ply, off}) {
         const std::string pose = in + (in == off ? "/p_002.off" : "/p_002.ply");
         const std::string good = read_file(pose);
@@ -438,11 +446,7 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
             {"bake", in, "-o", slice + "/f_%04d.ply", "--frames", "30:40", "--json", "-q"});
         EXPECT_EQ(j["keyframe_window"]["checked_whole"], 0) << in;
         EXPECT_EQ(j["keyframe_window"]["checked_while_baking"], 6) << in;
-        ASSERT_EQ(file_count(slice), 10u) << in;
-        for (const auto& entry : fs::directory_iterator(slice))
-            EXPECT_TRUE(read_file(entry.path().string()) ==
-                        read_file(out + "/ref/" + entry.path().filename().string()))
-                << in << " " << entry.path();
+        expect_ref_frames(slice, in);
         fs::remove_all(slice);
         // PC2 commits its file once that check has passed too: the same samples.
         nlohmann::json pc2 =
@@ -450,6 +454,22 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
         EXPECT_EQ(pc2["keyframe_window"]["checked_while_baking"], 6) << in;
         EXPECT_TRUE(read_file(out + "/slice.pc2") == read_file(out + "/ref.pc2")) << in;
         fs::remove(out + "/slice.pc2");
+        // With another pose the slice does not read written otherwise (the same topology:
+        // read whole), the slice still bakes: its check is done again with the poses it does
+        // not read checked for their topology only, as before the first frame.
+        {
+            const std::string other = in + (in == off ? "/p_003.off" : "/p_003.ply");
+            const std::string kept = read_file(other);
+            write_file(other, in == binary ? "ply\ncomment written otherwise" + kept.substr(3)
+                                           : kept.substr(0, kept.size() - 1) + " \n");
+            const std::string again = out + "/again";
+            nlohmann::json j2 = run_json(
+                {"bake", in, "-o", again + "/f_%04d.ply", "--frames", "30:40", "--json", "-q"});
+            EXPECT_EQ(j2["keyframe_window"]["checked_whole"], 1) << in;
+            expect_ref_frames(again, in);
+            fs::remove_all(again);
+            write_file(other, kept);
+        }
         // glTF reads every keyframe for its morph targets, a slice's too.
         RunResult glb =
             run_keybake({"bake", in, "-o", out + "/slice.glb", "--frames", "30:40", "-q"});
