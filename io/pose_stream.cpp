@@ -1060,18 +1060,19 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     const auto folder = [](const std::string& path) {
         return std::filesystem::path(path).parent_path();
     };
-    // (A binary pose of another size than pose 0 cannot match its bytes: checked now.)
-    const auto deferred = [&](size_t k) {
-        if (!defer || !(first_ascii || first_binary) || !never_read(k) ||
-            folder(paths[k]) != folder(paths[0]))
-            return false;
+    // (A binary pose of another size than pose 0 cannot match its bytes: checked now.) Decided
+    // once per pose: a pose is either checked later or now.
+    std::vector<char> deferred(p, 0);
+    for (size_t k = 1; k < p; ++k) {
         std::error_code ec;
-        return !first_binary ||
-               std::filesystem::file_size(paths[k], ec) == first_binary->layout.size;
-    };
+        deferred[k] = defer && (first_ascii || first_binary) && never_read(k) &&
+                      folder(paths[k]) == folder(paths[0]) &&
+                      (!first_binary ||
+                       std::filesystem::file_size(paths[k], ec) == first_binary->layout.size);
+    }
     std::vector<std::string> later_paths;
     for (size_t k = 1; k < p; ++k)
-        if (deferred(k)) later_paths.push_back(paths[k]);
+        if (deferred[k]) later_paths.push_back(paths[k]);
     const size_t checked_later = later_paths.size();
     std::shared_ptr<PoseLaterCheck> later_check;
     if (!later_paths.empty()) {
@@ -1095,7 +1096,7 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
     }
     std::vector<size_t> now = {0};
     for (size_t k = 1; k < p; ++k)
-        if (later_check && deferred(k))
+        if (later_check && deferred[k])
             same_bytes[k] = 1;  // as pose 0, until its check says otherwise
         else
             now.push_back(k);
