@@ -496,54 +496,71 @@ TEST(KeyframeWindow, APoseNoFrameReadsHasItsTopologyCheckedNotItsValues) {
 }
 
 // Texture coordinates are static like the faces: a late pose whose UVs differ (binary PLY,
-// same header and faces as pose 0) is exit 2 naming it, with nothing written.
+// same header and faces as pose 0) is exit 2 naming it, with nothing written, whether its
+// coordinates are adjacent (x y z s t) or apart (x y z u nx ny nz v: two runs of a record).
 TEST(KeyframeWindow, ALatePoseWithOtherTextureCoordinatesIsExitTwo) {
-    const std::string in = scratch_dir("window_uv");
-    // A strip of quads, 200 vertices, with s t; pose k moves along z.
-    auto write = [&](const std::string& path, float z, float uv_shift) {
-        const int n = 100;
-        std::string body;
-        auto put = [&body](const void* p, size_t bytes) {
-            body.append(static_cast<const char*>(p), bytes);
-        };
-        for (int i = 0; i < n; ++i)
-            for (int row = 0; row < 2; ++row) {
-                float v[5] = {float(i), float(row), z * float(i % 7), float(i) / n,
-                              float(row) + (i == 60 ? uv_shift : 0.0f)};
-                put(v, sizeof v);
+    for (const bool apart : {false, true}) {
+        const std::string in = scratch_dir(apart ? "window_uv_apart" : "window_uv");
+        // A strip of quads, 200 vertices, with s t (or u, a normal, v); pose k moves along z.
+        auto write = [&](const std::string& path, float z, float uv_shift) {
+            const int n = 100;
+            std::string body;
+            auto put = [&body](const void* p, size_t bytes) {
+                body.append(static_cast<const char*>(p), bytes);
+            };
+            for (int i = 0; i < n; ++i)
+                for (int row = 0; row < 2; ++row) {
+                    const float x = float(i), y = float(row), u = float(i) / n;
+                    const float v = float(row) + (i == 60 ? uv_shift : 0.0f);
+                    const float adjacent[5] = {x, y, z * float(i % 7), u, v};
+                    const float split[8] = {x, y, z * float(i % 7), u, 0, 0, 1, v};
+                    if (apart)
+                        put(split, sizeof split);
+                    else
+                        put(adjacent, sizeof adjacent);
+                }
+            for (int i = 0; i + 1 < n; ++i) {
+                unsigned char c = 4;
+                int f[4] = {2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1};
+                put(&c, 1);
+                put(f, sizeof f);
             }
-        for (int i = 0; i + 1 < n; ++i) {
-            unsigned char c = 4;
-            int f[4] = {2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1};
-            put(&c, 1);
-            put(f, sizeof f);
+            std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                                 std::to_string(2 * n) +
+                                 "\nproperty float x\nproperty float y\nproperty float z\n" +
+                                 (apart ? "property float u\nproperty float nx\nproperty float ny\n"
+                                          "property float nz\nproperty float v\n"
+                                        : "property float s\nproperty float t\n") +
+                                 "element face " + std::to_string(n - 1) +
+                                 "\nproperty list uchar int vertex_indices\nend_header\n";
+            write_file(path, header + body);
+        };
+        for (int k = 0; k < 30; ++k) {
+            char name[32];
+            std::snprintf(name, sizeof name, "/strip_%02d.ply", k);
+            write(in + name, 0.1f * float(k), k == 26 ? 0.25f : 0.0f);
         }
-        std::string header =
-            "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(2 * n) +
-            "\nproperty float x\nproperty float y\nproperty float z\n"
-            "property float s\nproperty float t\nelement face " +
-            std::to_string(n - 1) + "\nproperty list uchar int vertex_indices\nend_header\n";
-        write_file(path, header + body);
-    };
-    for (int k = 0; k < 30; ++k) {
-        char name[32];
-        std::snprintf(name, sizeof name, "/strip_%02d.ply", k);
-        write(in + name, 0.1f * float(k), k == 26 ? 0.25f : 0.0f);
+        const std::string out = scratch_dir(apart ? "window_uv_apart_out" : "window_uv_out");
+        for (const char* to : {"/ok/f_%04d.ply", "/ok/anim.pc2"}) {
+            RunResult ok = run_keybake({"bake", in, "-o", out + to, "--frames", "0:2"});
+            EXPECT_EQ(ok.code, 2) << to << ": " << ok.err;
+            EXPECT_NE(ok.err.find("strip_26.ply"), std::string::npos) << ok.err;
+            EXPECT_NE(ok.err.find("texture coordinates of vertex 120"), std::string::npos)
+                << ok.err;
+            EXPECT_FALSE(fs::exists(out + "/ok")) << to;
+        }
+        // The same poses with pose 26's UVs restored bake, the 27 poses the slice does not
+        // read compared with pose 0's faces and texture coordinates while it bakes (none read
+        // whole).
+        write(in + "/strip_26.ply", 2.6f, 0.0f);
+        for (const char* to : {"/good/f_%04d.ply", "/good/anim.pc2"}) {
+            nlohmann::json good =
+                run_json({"bake", in, "-o", out + to, "--frames", "0:2", "--json", "-q"});
+            EXPECT_EQ(good["keyframe_window"]["checked_while_baking"], 27) << to;
+            EXPECT_EQ(good["keyframe_window"]["checked_whole"], 0) << to;
+        }
+        EXPECT_EQ(file_count(out + "/good"), 4u);  // two frames, the PC2 and its rest mesh
     }
-    const std::string out = scratch_dir("window_uv_out");
-    RunResult ok = run_keybake({"bake", in, "-o", out + "/ok/f_%04d.ply", "--frames", "0:2"});
-    EXPECT_EQ(ok.code, 2) << ok.err;
-    EXPECT_NE(ok.err.find("strip_26.ply"), std::string::npos) << ok.err;
-    EXPECT_NE(ok.err.find("texture coordinates of vertex 120"), std::string::npos) << ok.err;
-    EXPECT_EQ(file_count(out + "/ok"), 0u);
-    // The same poses with pose 26's UVs restored bake, the 27 poses the slice does not read
-    // compared with pose 0's faces and texture coordinates while it bakes (none read whole).
-    write(in + "/strip_26.ply", 2.6f, 0.0f);
-    nlohmann::json good =
-        run_json({"bake", in, "-o", out + "/good/f_%04d.ply", "--frames", "0:2", "--json", "-q"});
-    EXPECT_EQ(good["keyframe_window"]["checked_while_baking"], 27);
-    EXPECT_EQ(good["keyframe_window"]["checked_whole"], 0);
-    EXPECT_EQ(file_count(out + "/good"), 2u);
 }
 
 }  // namespace
