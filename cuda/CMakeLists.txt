@@ -14,11 +14,20 @@ endif()
 include(CheckLanguage)
 check_language(CUDA)
 if(NOT CMAKE_CUDA_COMPILER)
-  if(KEYBAKE_CUDA STREQUAL "ON")
-    message(FATAL_ERROR "KEYBAKE_CUDA=ON but no CUDA compiler (nvcc) was found: put nvcc on "
-                        "the PATH or set CMAKE_CUDA_COMPILER, or use -DKEYBAKE_CUDA=AUTO|OFF")
+  # check_language finds no CUDA compiler when nvcc is missing, and also when it cannot build
+  # a test program (a host compiler nvcc does not support, an architecture it lacks).
+  find_program(KB_NVCC nvcc NO_CMAKE_SYSTEM_PATH)
+  if(KB_NVCC)
+    string(CONCAT KB_NO_CUDA "${KB_NVCC} cannot build a test program (why: "
+                  "CMakeFiles/CMakeError.log; a host compiler newer than nvcc knows needs "
+                  "-allow-unsupported-compiler in CUDAFLAGS)")
+  else()
+    set(KB_NO_CUDA "no CUDA compiler (nvcc) was found: put nvcc on the PATH or set CMAKE_CUDA_COMPILER")
   endif()
-  message(STATUS "keybake: CUDA backend not built (nvcc not found; KEYBAKE_CUDA=AUTO)")
+  if(KEYBAKE_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "KEYBAKE_CUDA=ON but ${KB_NO_CUDA}; or use -DKEYBAKE_CUDA=AUTO|OFF")
+  endif()
+  message(STATUS "keybake: CUDA backend not built (KEYBAKE_CUDA=AUTO: ${KB_NO_CUDA})")
   return()
 endif()
 

@@ -21,7 +21,7 @@
 # (/dev/nvidiactl) or an answering nvidia-smi, "no usable GPU" is a failure (exit 1): the
 # build or the driver is wrong there, not the machine.
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/.." || exit 1
 OUT="${1:-gpu-check-out}"
 BUILD="${BUILD_DIR:-build-gpu-check}"
 JOBS="$(nproc)"
@@ -59,15 +59,41 @@ nvcc --version 2>/dev/null | tail -1 || echo "nvcc not found: the check builds w
 # without an answering nvidia-smi gets the default list (real code up to sm_90, and PTX for
 # newer GPUs); no GPU at all, one architecture, which shows that it compiles. Where there is
 # a GPU, CUDA is required (ON: no nvcc is a configure error, not a build without CUDA).
+# CMake older than 3.24 has no "native": the GPU's compute capability from nvidia-smi instead.
+cmake_version=$(cmake --version 2>/dev/null | head -1 | grep -oE '[0-9]+\.[0-9]+(\.[0-9]+)?' || true)
+echo "cmake ${cmake_version:-not found}, ${CXX:-c++}: $("${CXX:-c++}" --version 2>/dev/null | head -1 || echo "not found")"
+at_least() { printf '%s\n%s\n' "$2" "$1" | sort -V -C; } # at_least VERSION MIN
+default_arch="75-real;80-real;86-real;89-real;90-real;90-virtual"
 arch=75-real
 cuda=AUTO
 if [ "$gpu" = yes ]; then
-    arch=native cuda=ON
+    cuda=ON
+    if at_least "$cmake_version" 3.24; then
+        arch=native
+    else
+        cap=$(timeout 20 nvidia-smi --query-gpu=compute_cap --format=csv,noheader 2>/dev/null |
+            head -1 | tr -d ' .')
+        if [[ "$cap" =~ ^[0-9]{2,3}$ ]]; then arch="$cap-real"; else arch="$default_arch"; fi
+    fi
 elif [ "$node" = yes ]; then
-    arch="75-real;80-real;86-real;89-real;90-real;90-virtual" cuda=ON
+    arch="$default_arch" cuda=ON
 fi
 
 step "build the self-contained check ($BUILD, -j$JOBS, CUDA architectures: $arch)"
+# nvcc refuses a host compiler newer than it knows (a GCC or clang released after it): then
+# its own override goes in CUDAFLAGS, which CMake reads (its CUDA probe too), and it says so.
+if command -v nvcc >/dev/null; then
+    echo '__global__ void k() {}' >"$OUT/probe.cu"
+    host=()
+    [ -n "${CUDAHOSTCXX:-}" ] && host=(-ccbin "$CUDAHOSTCXX")
+    if ! timeout 30 nvcc "${host[@]}" -c "$OUT/probe.cu" -o "$OUT/probe.o" >"$OUT/nvcc-probe.log" 2>&1 &&
+        grep -q 'allow-unsupported-compiler' "$OUT/nvcc-probe.log"; then
+        echo "nvcc does not support this host compiler: building with -allow-unsupported-compiler"
+        grep -m1 -o 'unsupported [^!]*!' "$OUT/nvcc-probe.log" || true
+        export CUDAFLAGS="${CUDAFLAGS:+$CUDAFLAGS }-allow-unsupported-compiler"
+    fi
+    rm -f "$OUT/probe.cu" "$OUT/probe.o"
+fi
 run configure.log 90 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
     -DKEYBAKE_GPU_CHECK_ONLY=ON -DKEYBAKE_CUDA="$cuda" -DKEYBAKE_CUDA_ARCHITECTURES="$arch" ||
     { echo "FAILED: configure (log: $OUT/configure.log)"; exit 1; }
@@ -100,11 +126,14 @@ if [ "$check" -eq 3 ] && { [ "$gpu" = yes ] || [ "$node" = yes ]; }; then
     check=1
 fi
 
-if [ "$gpu" = yes ] && [ "$SECONDS" -lt 200 ]; then
+if [ "$gpu" = yes ] && [ "$SECONDS" -lt 200 ] && ! at_least "$cmake_version" 3.25; then
+    step "full build and GPU tests"
+    echo "skipped: keybake's full build needs CMake 3.25 or newer (this is ${cmake_version:-unknown})"
+elif [ "$gpu" = yes ] && [ "$SECONDS" -lt 200 ]; then
     step "full build and GPU tests (only where keybake's packages are installed)"
     if run full-configure.log 60 cmake -S . -B build-gpu -DCMAKE_BUILD_TYPE=Release \
         -DKEYBAKE_CUDA=ON -DKEYBAKE_TESTS=ON -DKEYBAKE_RENDER=OFF \
-        -DKEYBAKE_CUDA_ARCHITECTURES=native >/dev/null; then
+        -DKEYBAKE_CUDA_ARCHITECTURES="$arch" >/dev/null; then
         if run full-build.log $((330 - SECONDS)) cmake --build build-gpu -j"$JOBS" \
             --target keybake_gpu_tests; then
             KEYBAKE_REQUIRE_GPU=1 run gpu-tests.log $((350 - SECONDS)) ctest --test-dir build-gpu \
