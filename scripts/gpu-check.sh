@@ -54,12 +54,24 @@ if command -v nvidia-smi >/dev/null &&
 else
     echo "no GPU answers (nvidia-smi: $(head -1 "$OUT/device.txt" 2>/dev/null || echo 'not found'))"
 fi
+# A CUDA install whose bin/ is not on the PATH (CUDA_HOME, CUDA_PATH, /usr/local/cuda) is
+# put on it: CMake looks for nvcc on the PATH only.
+if ! command -v nvcc >/dev/null; then
+    for dir in "${CUDA_HOME:-}" "${CUDA_PATH:-}" /usr/local/cuda; do
+        if [ -n "$dir" ] && [ -x "$dir/bin/nvcc" ]; then
+            export PATH="$dir/bin:$PATH"
+            echo "nvcc from $dir/bin (not on the PATH)"
+            break
+        fi
+    done
+fi
 nvcc --version 2>/dev/null | tail -1 || echo "nvcc not found: the check builds without CUDA"
-# CUDA code for this machine's GPU only (the build is then a minute, not five); a device node
-# without an answering nvidia-smi gets the default list (real code up to sm_90, and PTX for
-# newer GPUs); no GPU at all, one architecture, which shows that it compiles. Where there is
-# a GPU, CUDA is required (ON: no nvcc is a configure error, not a build without CUDA).
-# CMake older than 3.24 has no "native": the GPU's compute capability from nvidia-smi instead.
+# CUDA code for this machine's GPU only (the build is then a minute, not five): its compute
+# capability as nvidia-smi gives it ("9.0" -> 90-real) when this nvcc can build for it, else
+# CMake's "native" (CMake 3.24 and newer), else the default list (real code up to sm_90, and
+# PTX the driver compiles for newer GPUs), as for a device node without an answering
+# nvidia-smi; no GPU at all, one architecture, which shows that it compiles. Where there is a
+# GPU, CUDA is required (ON: no nvcc is a configure error, not a build without CUDA).
 cmake_version=$(cmake --version 2>/dev/null | head -1 | grep -oE '[0-9]+\.[0-9]+(\.[0-9]+)?' || true)
 echo "cmake ${cmake_version:-not found}, ${CXX:-c++}: $("${CXX:-c++}" --version 2>/dev/null | head -1 || echo "not found")"
 at_least() { printf '%s\n%s\n' "$2" "$1" | sort -V -C; } # at_least VERSION MIN
@@ -68,12 +80,17 @@ arch=75-real
 cuda=AUTO
 if [ "$gpu" = yes ]; then
     cuda=ON
-    if at_least "$cmake_version" 3.24; then
+    cap=$(timeout 20 nvidia-smi --query-gpu=compute_cap --format=csv,noheader 2>/dev/null |
+        head -1 | tr -d ' .')
+    if [[ "$cap" =~ ^[0-9]{2,3}$ ]] && nvcc --list-gpu-arch 2>/dev/null | grep -qx "compute_$cap"; then
+        arch="$cap-real"
+    elif [[ "$cap" =~ ^[0-9]{2,3}$ ]] && command -v nvcc >/dev/null; then
+        echo "this nvcc cannot build for compute capability $cap: the default list"
+        arch="$default_arch"
+    elif at_least "$cmake_version" 3.24; then
         arch=native
     else
-        cap=$(timeout 20 nvidia-smi --query-gpu=compute_cap --format=csv,noheader 2>/dev/null |
-            head -1 | tr -d ' .')
-        if [[ "$cap" =~ ^[0-9]{2,3}$ ]]; then arch="$cap-real"; else arch="$default_arch"; fi
+        arch="$default_arch"
     fi
 elif [ "$node" = yes ]; then
     arch="$default_arch" cuda=ON
