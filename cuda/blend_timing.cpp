@@ -86,15 +86,20 @@ CudaBlendTiming time_cuda_blend(size_t m, int runs, int block, size_t chunk) {
     const size_t step = chunk == 0 ? std::max<size_t>(m, 1) : chunk;
     CudaBlendTiming t;
     try {
-        // The chunks a bake launches (grid = ceil(n / block) each, the paper's rule).
-        t.kernel_ms = median_ms(runs, stream, [&] {
-            for (size_t first = 0; first < m; first += step) {
-                cudaError_t e = cuda::launch_blend_fixed(keys, 3, first, std::min(step, m - first),
-                                                         arrays[3], block, stream);
-                if (e != cudaSuccess) return e;
-            }
-            return cudaSuccess;
-        });
+        // The chunks a bake launches (grid = ceil(n / block) each, the paper's rule), and one
+        // launch over all m: the difference is what the chunks' launches and tails cost.
+        auto chunks = [&](size_t each) {
+            return median_ms(runs, stream, [&] {
+                for (size_t first = 0; first < m; first += each) {
+                    cudaError_t e = cuda::launch_blend_fixed(
+                        keys, 3, first, std::min(each, m - first), arrays[3], block, stream);
+                    if (e != cudaSuccess) return e;
+                }
+                return cudaSuccess;
+            });
+        };
+        t.kernel_ms = chunks(step);
+        t.kernel_one_ms = step >= m ? t.kernel_ms : chunks(std::max<size_t>(m, 1));
         // 2 x bytes copied = 2 x bytes read + 2 x bytes written: the kernel's 3 reads + 1 write.
         t.copy_ms = median_ms(runs, stream, [&] {
             return cudaMemcpyAsync(dst, src, 2 * bytes, cudaMemcpyDeviceToDevice, stream);

@@ -352,7 +352,7 @@ void CudaBackend::blend(const std::vector<KeyWeight>& weights, float* positions,
     }
     check(cudaSetDevice(0), "cudaSetDevice");
     // A ring keyframe's upload (on the copy stream) completes before the kernels read it.
-    if (d.streamed)
+    if (d.streamed && !d.options.skip_upload_wait)
         for (const KeyWeight& kw : weights)
             check(cudaStreamWaitEvent(d.streams[0], d.uploaded[kw.key], 0), "cudaStreamWaitEvent");
     if (weights.size() > size_t(kMaxFixedKeys)) return d.blend_any(weights, positions, colors);

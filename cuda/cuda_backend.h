@@ -48,6 +48,10 @@ struct CudaOptions {
     // Tests: each keyframe upload of a streamed set waits this long on the copy stream
     // first, so that a blend that does not wait for its keys' uploads reads stale buffers.
     unsigned upload_delay_us = 0;
+    // Tests: the negative control of upload_delay_us. The blend does not wait for its keys'
+    // uploads, so with late uploads its frames must differ; if they do not, the uploads were
+    // synchronous and a blend's wait cannot be seen (docs/cuda.md#the-keyframe-ring).
+    bool skip_upload_wait = false;
 };
 
 // What crossed the bus, for tests and the benchmark (keyframes go down once:

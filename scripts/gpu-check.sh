@@ -47,7 +47,7 @@ gpu=no
 node=no
 [ -e /dev/nvidiactl ] && node=yes
 if command -v nvidia-smi >/dev/null &&
-    timeout 20 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.memory \
+    timeout 20 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.memory,compute_mode \
         --format=csv,noheader >"$OUT/device.txt" 2>&1; then
     cat "$OUT/device.txt"
     gpu=yes

@@ -70,6 +70,12 @@ struct Results {
         for (char c : v) e += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
         field(key, "\"" + e + "\"");
     }
+    // Not judged: an INFO line and {"name": {"info": true, ...}} in the JSON.
+    void note(const std::string& name, const std::string& detail, const std::string& extra_json) {
+        std::printf("  %-4s %-58s %s\n", "INFO", name.c_str(), detail.c_str());
+        std::fflush(stdout);
+        field(name, "{\"info\":true," + extra_json + "}");
+    }
     // One judged check: a PASS/FAIL line and {"name": {"pass": b, ...}} in the JSON.
     void check(const std::string& name, bool pass, const std::string& detail,
                const std::string& extra_json = "") {
@@ -292,25 +298,46 @@ void ring(Results& r, int threads) {
                             double(tr.keyframe_copies), double(p)),
                     "\"ring_peak\":" + fmt("%.0f", double(tr.ring_peak)));
         }
+    // The late-upload rows' negative control: the same bake with a blend that does not wait
+    // for its keys' uploads. Its frames differ when the uploads really were late (the rows
+    // above then show that the blend waits); they do not when the driver made the uploads
+    // from pageable memory synchronous, and then those rows cannot tell.
+    CudaOptions o;
+    o.chunk_vertices = 50000;
+    o.upload_delay_us = 2000;
+    o.skip_upload_wait = true;
+    CudaBackend gpu(streamed, o);
+    CompareSink sink(held, *cpu);
+    bake(BakeContext{streamed, timeline, Scheme::bezier2, {0, timeline.frame_count()}}, gpu, sink);
+    const bool tells = sink.diff.differing > 0;
+    r.note("ring bezier2, late uploads, blend not waiting (control)",
+           tells ? fmt("%.0f floats differ without the wait: the late-upload rows show it",
+                       double(sink.diff.differing))
+                 : std::string("no float differs without the wait: the uploads were synchronous, "
+                               "so the late-upload rows cannot show that a blend waits"),
+           fmt("\"floats_differ\":%.0f,", double(sink.diff.differing)) +
+               "\"late_uploads_tell\":" + (tells ? "true" : "false"));
 }
 
 // ---- GPU: limits and the per-frame breakdown ----
 
 void per_frame(Results& r, const std::vector<size_t>& sizes, int runs) {
     std::printf("\nper frame (median of %d; GB/s = 1e9 bytes/s):\n", runs);
-    std::printf("  %10s %9s %9s %8s %9s %9s %9s %9s %8s %8s\n", "vertices", "kernel", "d2d",
-                "k/d2d", "d2h", "h2d", "blend()", "copyback", "cb/d2h", "host");
-    std::printf("  %10s %9s %9s %8s %9s %9s %9s %9s %8s %8s\n", "", "GB/s", "GB/s", "", "GB/s",
-                "GB/s", "ms", "GB/s", "", "ms");
+    // k/d2d: the kernel over the chunks a bake launches; k1/d2d: in one launch over all.
+    std::printf("  %10s %9s %9s %8s %8s %9s %9s %9s %9s %8s %8s\n", "vertices", "kernel", "d2d",
+                "k/d2d", "k1/d2d", "d2h", "h2d", "blend()", "copyback", "cb/d2h", "host");
+    std::printf("  %10s %9s %9s %8s %8s %9s %9s %9s %9s %8s %8s\n", "", "GB/s", "GB/s", "", "",
+                "GB/s", "GB/s", "ms", "GB/s", "", "ms");
     std::string rows = "[";
-    double kernel_ratio = 0, copy_ratio = 0;
+    double kernel_ratio = 0, kernel_one_ratio = 0, copy_ratio = 0;
     for (size_t m : sizes) {
         CudaBlendTiming t = time_cuda_blend(m, runs, 256, size_t(1) << 19);
         // The real path: a CudaBackend blending bezier2 frames into two pinned buffers, as the
         // bake loop does (3 keys, positions only), timed on the host around each blend().
+        // (The buffers before the backend: they outlive it, which unpins them.)
         PoseSet poses = random_poses(m);
-        CudaBackend gpu(poses);
         std::vector<float> buffers[2] = {std::vector<float>(3 * m), std::vector<float>(3 * m)};
+        CudaBackend gpu(poses);
         gpu.use_frame_buffers({{buffers[0].data(), 3 * m}, {buffers[1].data(), 3 * m}});
         std::vector<KeyWeight> w = {{0, 0.25}, {1, 0.5}, {2, 0.25}};
         std::vector<double> ms;
@@ -325,27 +352,34 @@ void per_frame(Results& r, const std::vector<size_t>& sizes, int runs) {
         const double blend_ms = ms[ms.size() / 2];
         const double copyback_gbs = t.frame_bytes / (blend_ms * 1e-3) * 1e-9;
         const double kr = t.kernel_gbs() / t.copy_gbs(), cr = copyback_gbs / t.d2h_gbs();
+        const double k1r = t.kernel_one_gbs() / t.copy_gbs();
         // What the host adds: the frame's time beyond its one pinned copy (the kernel of all
         // but the last chunk overlaps the copies).
         const double host_ms = blend_ms - t.d2h_ms;
-        std::printf("  %10zu %9.1f %9.1f %8.2f %9.1f %9.1f %9.3f %9.1f %8.2f %8.3f%s\n", m,
-                    t.kernel_gbs(), t.copy_gbs(), kr, t.d2h_gbs(), t.h2d_gbs(), blend_ms,
+        std::printf("  %10zu %9.1f %9.1f %8.2f %8.2f %9.1f %9.1f %9.3f %9.1f %8.2f %8.3f%s\n", m,
+                    t.kernel_gbs(), t.copy_gbs(), kr, k1r, t.d2h_gbs(), t.h2d_gbs(), blend_ms,
                     copyback_gbs, cr, host_ms, direct ? "" : "  (staged: pinning failed)");
         rows += std::string(rows.size() > 1 ? "," : "") + "{\"vertices\":" + std::to_string(m) +
                 fmt(",\"kernel_ms\":%.6g,\"kernel_gbs\":%.6g,\"d2d_gbs\":%.6g", t.kernel_ms,
                     t.kernel_gbs(), t.copy_gbs()) +
+                fmt(",\"kernel_one_launch_ms\":%.6g", t.kernel_one_ms) +
                 fmt(",\"d2h_ms\":%.6g,\"d2h_gbs\":%.6g,\"h2d_gbs\":%.6g", t.d2h_ms, t.d2h_gbs(),
                     t.h2d_gbs()) +
                 fmt(",\"blend_ms\":%.6g,\"copyback_gbs\":%.6g,\"host_ms\":%.6g}", blend_ms,
                     copyback_gbs, host_ms);
         kernel_ratio = kr;
+        kernel_one_ratio = k1r;
         copy_ratio = cr;
     }
     r.field("per_frame", rows + "]");
     const std::string at = std::to_string(sizes.back()) + " vertices";
+    // Judged over the bake's chunks; the one launch says how much of a miss the chunks are.
     r.check("kernel vs device-to-device copy", kernel_ratio >= 0.8,
-            fmt("%.2f x at ", kernel_ratio) + at + " (target >= 0.8)",
-            fmt("\"ratio\":%.6g,\"target\":0.8", kernel_ratio));
+            fmt("%.2f x at ", kernel_ratio) + at +
+                fmt(" in the bake's chunks (one launch over all: %.2f x; target >= 0.8)",
+                    kernel_one_ratio),
+            fmt("\"ratio\":%.6g,\"one_launch_ratio\":%.6g,\"target\":0.8", kernel_ratio,
+                kernel_one_ratio));
     r.check("copy-back vs pinned device-to-host", copy_ratio >= 0.7,
             fmt("%.2f x at ", copy_ratio) + at + " (target >= 0.7)",
             fmt("\"ratio\":%.6g,\"target\":0.7", copy_ratio));

@@ -14,7 +14,18 @@
 #include "samples/figure/figure.h"
 #include "tests/support/fixtures.h"
 #ifdef KEYBAKE_HAS_CUDA
+#include <cuda_runtime_api.h>
+
 #include "tests/cuda/need_gpu.h"
+
+// KB_NEED_GPU()'s probe leaves a CUDA context in this process, and the keybake it starts
+// needs one of its own: a card in exclusive-process mode gives that only once this one is
+// gone.
+#define KB_NEED_GPU_FOR_KEYBAKE()                  \
+    do {                                           \
+        KB_NEED_GPU();                             \
+        ASSERT_EQ(cudaDeviceReset(), cudaSuccess); \
+    } while (0)
 #endif
 
 namespace kb {
@@ -119,7 +130,7 @@ TEST(DeviceCli, VersionListsTheBackendsBuiltIn) {
 // Per-frame PLYs from --device cuda and --device cpu agree within 1e-6 relative (of the
 // value, or of the largest coordinate for values near 0), for every scheme.
 TEST(DeviceCliGpu, CudaFramesEqualCpuFramesForEveryScheme) {
-    KB_NEED_GPU();
+    KB_NEED_GPU_FOR_KEYBAKE();
     std::string d = figure_dir("dev_gpu_schemes", 3000);
     for (const std::string& scheme : scheme_names()) {
         auto run = [&](const char* device, const std::string& prefix) {
@@ -151,7 +162,7 @@ TEST(DeviceCliGpu, CudaFramesEqualCpuFramesForEveryScheme) {
 }
 
 TEST(DeviceCliGpu, AutoUsesTheGpuAndEveryBlockSizeGivesTheSameFrames) {
-    KB_NEED_GPU();
+    KB_NEED_GPU_FOR_KEYBAKE();
     std::string d = figure_dir("dev_gpu_blocks", 5000);
     std::string first;
     for (const char* block : {"256", "32", "96", "1024"}) {
@@ -169,7 +180,7 @@ TEST(DeviceCliGpu, AutoUsesTheGpuAndEveryBlockSizeGivesTheSameFrames) {
 
 // Poses that do not fit in device memory (simulated): exit 3 with cuda, the CPU with auto.
 TEST(DeviceCliGpu, PosesThatDoNotFitAreExit3OrTheCpu) {
-    KB_NEED_GPU();
+    KB_NEED_GPU_FOR_KEYBAKE();
     ScopedEnv limit("KEYBAKE_CUDA_MEMORY_LIMIT_MIB", "0");
     std::string d = figure_dir("dev_gpu_fit");
     auto r = run_keybake({"bake", d, "-o", d + "/o/f_%d.ply", "--device", "cuda"});
