@@ -1084,13 +1084,14 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
                 return same_ascii_pose(path, *first, stamp, Check::tokens);
             };
         else
-            same = [first = first_binary](const std::string& path) {
+            same = [first = first_binary, uvs = first_binary->uvs()](const std::string& path) {
                 std::optional<FileStamp> stamp;
                 return same_face_bytes(path, first->layout, first->faces.get(), first->faces_size,
-                                       first->uvs(), stamp);
+                                       uvs, stamp);
             };
         try {
-            later_check = std::make_shared<PoseLaterCheck>(std::move(later_paths), same, pool);
+            later_check =
+                std::make_shared<PoseLaterCheck>(std::move(later_paths), std::move(same), pool);
         } catch (const std::system_error&) {  // no thread to be had: checked now
         }
     }
@@ -1100,6 +1101,7 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
             same_bytes[k] = 1;  // as pose 0, until its check says otherwise
         else
             now.push_back(k);
+    const UvRecords first_uvs = first_faces ? first_faces->uvs() : UvRecords{};
     // Task 0 parses pose 0 (from the bytes its lines were taken from, as read_mesh would);
     // the others compare a pose with it, the first of them taking pose 0's lines first.
     pool.run(now.size(), [&](size_t i) {
@@ -1120,9 +1122,8 @@ PoseSet load_streamed(const std::vector<std::string>& paths, ThreadPool& pool,
             }
             take_first_lines();
             same_bytes[k] =
-                (first_faces &&
-                 same_face_bytes(paths[k], first_faces->layout, first_faces->faces,
-                                 first_faces->size, first_faces->uvs(), stamps[k])) ||
+                (first_faces && same_face_bytes(paths[k], first_faces->layout, first_faces->faces,
+                                                first_faces->size, first_uvs, stamps[k])) ||
                 (first_ascii && same_ascii_pose(paths[k], *first_ascii, stamps[k],
                                                 never_read(k) ? Check::tokens : Check::values));
         } catch (...) {
