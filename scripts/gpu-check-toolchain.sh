@@ -50,6 +50,10 @@ chmod +x "$WORK/cmake"
 echo "$("$WORK/cmake" --version | head -1), $(g++-11 --version | head -1), $(nvcc --version 2>/dev/null | tail -1 || echo 'no nvcc')"
 cuda=AUTO
 command -v nvcc >/dev/null && cuda=ON
+# The real nvcc in CUDACXX when the one on the PATH is a wrapper script, as gpu-check.sh does:
+# CMake 3.18 looks for the CUDA headers and cudart beside the compiler it is given.
+[ -z "${CUDACXX:-}" ] && real=$(scripts/real-nvcc.sh) && export CUDACXX="$real" &&
+    echo "nvcc: $(command -v nvcc) runs $real"
 CXX=g++-11 CUDAHOSTCXX=g++-11 timeout 120 "$WORK/cmake" -S . -B "$WORK/build" \
     -DCMAKE_BUILD_TYPE=Release -DKEYBAKE_GPU_CHECK_ONLY=ON -DKEYBAKE_CUDA="$cuda" \
     -DKEYBAKE_CUDA_ARCHITECTURES=75-real >"$WORK/configure.log" 2>&1 ||

@@ -65,6 +65,11 @@ if ! command -v nvcc >/dev/null; then
         fi
     done
 fi
+# The real nvcc in CUDACXX, for CMake 3.18, when the one on the PATH is a wrapper script.
+if [ -z "${CUDACXX:-}" ] && real=$(scripts/real-nvcc.sh); then
+    export CUDACXX="$real"
+    [ "$real" -ef "$(command -v nvcc)" ] || echo "nvcc: $(command -v nvcc) runs $real"
+fi
 nvcc --version 2>/dev/null | tail -1 || echo "nvcc not found: the check builds without CUDA"
 # CUDA code for this machine's GPU only (the build is then a minute, not five): its compute
 # capability as nvidia-smi gives it ("9.0" -> 90-real) when this nvcc can build for it, else
