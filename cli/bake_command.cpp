@@ -26,27 +26,44 @@ namespace kb {
 
 namespace {
 
+// "16..19" or "0..2, 58..59": the keyframes `weighed` (in increasing order) as runs.
+std::string key_runs(const std::vector<size_t>& weighed) {
+    std::string text;
+    for (size_t i = 0; i < weighed.size();) {
+        size_t j = i;
+        while (j + 1 < weighed.size() && weighed[j + 1] == weighed[j] + 1) ++j;
+        if (!text.empty()) text += ", ";
+        text += std::to_string(weighed[i]);
+        if (j > i) text += ".." + std::to_string(weighed[j]);
+        i = j + 1;
+    }
+    return text;
+}
+
 // --dry-run: what a run would read and write, writing nothing; prints it unless `json` (the
 // summary, returned either way). `time`: --time (NaN when not given).
-// `windowed`: the output is made of blended frames (a glTF writes every keyframe instead).
+// `windowed`: the output is made of blended frames (a glTF writes every keyframe instead),
+// which weigh the keyframes `weighed`: a streamed run reads the positions of those only.
 nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline, FrameRange range,
                        double time, Scheme scheme, const std::vector<std::string>& outputs,
-                       bool windowed) {
-    nlohmann::json j = {{"dry_run", true},
-                        {"keyframes", dry_run_keyframes_json(poses, timeline)},
-                        {"frames", range.count()},
-                        {"first_frame", range.first},
-                        {"last_frame", range.last - 1},
-                        {"total_frames", timeline.frame_count()},
-                        {"fps", timeline.fps},
-                        {"scheme", scheme_name(scheme)},
-                        {"peak_memory_mib", peak_memory_mib()},
-                        {"keyframe_window",
-                         windowed ? nlohmann::json(scheme_support(scheme, poses.keyframe_count()))
-                                  : nlohmann::json()},
-                        {"vertices", poses.vertex_count()},
-                        {"faces", poses.face_count()},
-                        {"outputs", outputs}};
+                       bool windowed, const std::vector<size_t>& weighed) {
+    nlohmann::json j = {
+        {"dry_run", true},
+        {"keyframes", dry_run_keyframes_json(poses, timeline)},
+        {"frames", range.count()},
+        {"first_frame", range.first},
+        {"last_frame", range.last - 1},
+        {"total_frames", timeline.frame_count()},
+        {"fps", timeline.fps},
+        {"scheme", scheme_name(scheme)},
+        {"peak_memory_mib", peak_memory_mib()},
+        {"keyframe_window", windowed
+                                ? nlohmann::json(scheme_support(scheme, poses.keyframe_count()))
+                                : nlohmann::json()},
+        {"keyframes_weighed", windowed ? nlohmann::json(weighed) : nlohmann::json()},
+        {"vertices", poses.vertex_count()},
+        {"faces", poses.face_count()},
+        {"outputs", outputs}};
     if (!std::isnan(time)) j["time"] = time;
     if (json) return j;
     print_dry_run_keyframes(poses, timeline);
@@ -56,9 +73,14 @@ nlohmann::json dry_run(bool json, const PoseSet& poses, const Timeline& timeline
         std::printf("frames %lld..%lld (%lld of %lld) at %.6g fps, scheme %s\n",
                     (long long)range.first, (long long)range.last - 1, (long long)range.count(),
                     (long long)timeline.frame_count(), timeline.fps, scheme_name(scheme));
-    if (windowed)
+    if (windowed) {
         print_dry_run_window(poses, scheme);
-    else
+        std::printf("keyframes these frames weigh: %s (%zu of %zu)%s\n", key_runs(weighed).c_str(),
+                    weighed.size(), poses.keyframe_count(),
+                    poses.streamed() && weighed.size() < poses.keyframe_count()
+                        ? "; a run reads the others for their topology only"
+                        : "");
+    } else
         std::printf(
             "keyframe window: none (glTF writes every keyframe as a morph target, "
             "reading them one per thread)\n");
@@ -129,10 +151,18 @@ nlohmann::json bake_checked(const BakeFlags& s, PoseSet& poses, const RunHooks& 
                              "or --frames F, or --time T, for one frame");
     if (plan.sink.pattern) check_frame_field_fits(*plan.sink.pattern, range.last - 1, s.output);
     double read_seconds = seconds_since(start);
-    if (s.dry_run)
+    if (s.dry_run) {
+        std::vector<size_t> weighed;
+        if (plan.format->blended) {
+            const std::vector<KeyUse> uses =
+                key_uses(run_context(poses, s, timeline, scheme, range));
+            for (size_t k = 0; k < uses.size(); ++k)
+                if (uses[k].first >= 0) weighed.push_back(k);
+        }
         return dry_run(s.json, poses, timeline, range, s.time, scheme,
                        output_names(*plan.format, s.output, plan.sink.pattern, range),
-                       plan.format->blended);
+                       plan.format->blended, weighed);
+    }
 
     // Frame files already there: kept (--skip-existing), refused (-n), or left from an
     // earlier, longer run past this animation's last frame (reported; --clean removes them).
@@ -345,9 +375,10 @@ Command add_bake_command(CLI::App& app) {
     cmd->add_flag("--clean", s->clean,
                   "One file per frame: remove files of the pattern past the animation's last "
                   "frame (left by an earlier, longer run)");
-    cmd->add_flag("--dry-run", s->dry_run,
-                  "Print the keyframes with their times, the frames and the output names; write "
-                  "nothing (with --json: as JSON)");
+    cmd->add_flag(
+        "--dry-run", s->dry_run,
+        "Print the keyframes with their times, those the frames weigh, the frames and the "
+        "output names; write nothing (with --json: as JSON)");
     add_timing_options(*cmd, s->timing);
     cmd->add_option("--time", s->time,
                     "Bake the pose at this time in seconds to one mesh file (-o still.ply)")

@@ -76,8 +76,11 @@ TEST(KeyframeWindow, ASliceReadsOnlyItsKeyframesAndEqualsTheWholeRun) {
         << dry.out;
     RunResult dry_glb = run_keybake({"bake", in, "-o", out + "/dry.glb", "--dry-run"});
     EXPECT_NE(dry_glb.out.find("keyframe window: none (glTF"), std::string::npos) << dry_glb.out;
+    EXPECT_NE(dry.out.find("keyframes these frames weigh: 0..39 (40 of 40)\n"), std::string::npos)
+        << dry.out;
     nlohmann::json dry_json = run_json({"bake", in, "-o", out + "/dry.glb", "--dry-run", "--json"});
     EXPECT_TRUE(dry_json["keyframe_window"].is_null());
+    EXPECT_TRUE(dry_json["keyframes_weighed"].is_null()) << "glTF writes every keyframe";
     for (const char* scheme : {"bezier2", "catmull-rom", "linear"}) {
         const std::string dir = out + "/" + scheme;
         const int64_t a = total / 2, b = a + 5;
@@ -85,13 +88,30 @@ TEST(KeyframeWindow, ASliceReadsOnlyItsKeyframesAndEqualsTheWholeRun) {
             run_json({"bake", in, "-o", dir + "/f_%04d.ply", "--scheme", scheme, "--frames",
                       std::to_string(a) + ":" + std::to_string(b), "--json", "-q"});
         // Exactly the keyframes (but pose 0) that frames a..b-1 weigh.
-        std::set<uint32_t> used;
+        std::set<uint32_t> used, weighed;
         const auto key_times = whole["key_times"].get<std::vector<double>>();
         const double fps = whole["fps"].get<double>();
         for (int64_t f = a; f < b; ++f)
             for (const KeyWeight& kw : scheme_weights(*parse_scheme(scheme), key_times, f / fps))
-                if (kw.key != 0) used.insert(kw.key);
+                if (weighed.insert(kw.key), kw.key != 0) used.insert(kw.key);
         EXPECT_EQ(slice["keyframe_window"]["read"].get<size_t>(), used.size()) << scheme;
+        // --dry-run of the slice names them, pose 0 among them when a frame weighs it.
+        const std::vector<std::string> slice_args = {
+            "bake",     in,     "-o",       dir + "_dry/f_%04d.ply",
+            "--scheme", scheme, "--frames", std::to_string(a) + ":" + std::to_string(b),
+            "--dry-run"};
+        std::vector<std::string> json_args = slice_args;
+        json_args.push_back("--json");
+        EXPECT_EQ(run_json(json_args)["keyframes_weighed"].get<std::set<uint32_t>>(), weighed)
+            << scheme;
+        char line[128];
+        std::snprintf(line, sizeof line,
+                      "keyframes these frames weigh: %u..%u (%zu of 40); a run reads the others "
+                      "for their topology only\n",
+                      *weighed.begin(), *weighed.rbegin(), weighed.size());
+        RunResult dry_slice = run_keybake(slice_args);
+        EXPECT_NE(dry_slice.out.find(line), std::string::npos) << line << dry_slice.out;
+        EXPECT_FALSE(fs::exists(dir + "_dry")) << "a dry run writes nothing";
         EXPECT_LE(used.size(), 5u) << scheme;
         EXPECT_LE(slice["keyframe_window"]["held_peak"].get<size_t>(), used.size() + 1) << scheme;
         nlohmann::json ref = run_json(
