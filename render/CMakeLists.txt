@@ -39,7 +39,10 @@ else()
   endif()
 endif()
 
-if(NOT KB_OSMESA_TARGET OR NOT KB_OIIO_TARGET)
+# FreeType draws the labels and the contact sheet's captions (render/label_text.cpp).
+find_package(Freetype QUIET)
+
+if(NOT KB_OSMESA_TARGET OR NOT KB_OIIO_TARGET OR NOT FREETYPE_FOUND)
   set(missing "")
   if(NOT KB_OSMESA_TARGET)
     list(APPEND missing "OSMesa (Debian/Ubuntu: libosmesa6-dev)")
@@ -47,11 +50,14 @@ if(NOT KB_OSMESA_TARGET OR NOT KB_OIIO_TARGET)
   if(NOT KB_OIIO_TARGET)
     list(APPEND missing "OpenImageIO (Debian/Ubuntu: libopenimageio-dev)")
   endif()
+  if(NOT FREETYPE_FOUND)
+    list(APPEND missing "FreeType (Debian/Ubuntu: libfreetype-dev)")
+  endif()
   list(JOIN missing " and " missing)
   message(FATAL_ERROR "KEYBAKE_RENDER is ON but ${missing} was not found. Install it "
                       "(scripts/install-deps.sh) or configure with -DKEYBAKE_RENDER=OFF.")
 endif()
-message(STATUS "keybake render: OSMesa + OpenImageIO ${OpenImageIO_VERSION}")
+message(STATUS "keybake render: OSMesa + OpenImageIO ${OpenImageIO_VERSION} + FreeType ${FREETYPE_VERSION_STRING}")
 
 # Video outputs (-o anim.mp4 / .mov / .webm) through FFmpeg's libraries (Debian:
 # libavcodec-dev libavformat-dev libswscale-dev): built when they are found (AUTO), required
@@ -85,7 +91,8 @@ if(NOT KB_HAS_VIDEO)
 endif()
 add_library(keybake_render STATIC ${KB_RENDER_SOURCES})
 kb_library(keybake_render)
-target_link_libraries(keybake_render PUBLIC keybake_io ${KB_OSMESA_TARGET} ${KB_OIIO_TARGET})
+target_link_libraries(keybake_render PUBLIC keybake_io ${KB_OSMESA_TARGET} ${KB_OIIO_TARGET}
+                                            Freetype::Freetype)
 if(KB_HAS_VIDEO)
   target_link_libraries(keybake_render PUBLIC PkgConfig::KB_LIBAV)
   target_compile_definitions(keybake_render PUBLIC KEYBAKE_HAS_VIDEO)

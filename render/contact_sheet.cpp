@@ -65,7 +65,13 @@ Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh&
             std::memcpy(sheet.at(x0, y0 + y), cell.at(0, y), size_t(s.cell_width) * 4);
 
         std::string label = k < int(labels.size()) ? labels[k] : std::to_string(k);
-        label = text.fit(label, size, s.cell_width - 4);
+        // Too wide: the name is cut in its middle and the time after its last space kept
+        // ("wa…_01 t=0.20"), when that fits.
+        const size_t space = label.rfind(' ');
+        label = space != std::string::npos && space > 0
+                    ? text.fit_middle(label.substr(0, space), size, s.cell_width - 4,
+                                      label.substr(space))
+                    : text.fit(label, size, s.cell_width - 4);
         int tx = x0 + (s.cell_width - text.width(label, size)) / 2;
         int baseline = y0 + s.cell_height + (layout.label_height - ascent - descent) / 2 + ascent;
         text.draw(sheet, tx, baseline, label, size, ink);

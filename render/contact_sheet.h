@@ -32,7 +32,8 @@ ContactSheetLayout contact_sheet_layout(int cells, const ContactSheetSettings& s
 
 // Renders keyframe k of `poses` (its own positions and colours) into cell k, row by row,
 // with labels[k] under it (UTF-8, drawn with the TrueType `font`, render/label_text.h; cut
-// with "…" to the cell's width), all from one framing on the union of the keyframes'
+// with "…" to the cell's width in the middle of what comes before its last space: the
+// keyframe's time stays), all from one framing on the union of the keyframes'
 // bounds. RGBA, transparent where the style's background is.
 Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh& mesh,
                            const std::vector<std::string>& labels, const ViewSettings& view,

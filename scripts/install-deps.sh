@@ -14,7 +14,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libopenmesh-dev libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev
-  libosmesa6-dev libopenimageio-dev
+  libosmesa6-dev libopenimageio-dev libfreetype-dev
   libavcodec-dev libavformat-dev libswscale-dev fonts-dejavu-core
   pybind11-dev python3-dev python3-numpy
 )

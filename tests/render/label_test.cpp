@@ -10,6 +10,7 @@
 #include "render/contact_sheet.h"
 #include "render/image_files.h"
 #include "render/label_template.h"
+#include "render/label_text.h"
 #include "samples/figure/figure.h"
 #include "tests/render/video_check.h"
 #include "tests/support/fixtures.h"
@@ -215,6 +216,113 @@ TEST(ContactSheet, CaptionsShowNonAsciiNamesAndLowerCase) {
     for (int y = y0; y < y0 + layout.label_height; ++y)
         for (int x = x0; x < x0 + 160; ++x) ink += accent.at(x, y)[0] > 128;
     EXPECT_GT(ink, 40u);
+}
+
+// UTF-8 to code points (OpenImageIO 2.4's decoder kept only a character's last byte, so
+// "é" was drawn as ")"); a byte that is not part of a well-formed sequence is U+FFFD.
+TEST(TextPainter, Utf8IsDecodedToItsCodePoints) {
+    using cps = std::vector<char32_t>;
+    EXPECT_EQ(utf8_code_points("caf\xc3\xa9 \xe2\x80\xa6 \xce\xa9\xd0\xbc \xf0\x9f\x98\x80"),
+              (cps{'c', 'a', 'f', 0xE9, ' ', 0x2026, ' ', 0x3A9, 0x43C, ' ', 0x1F600}));
+    EXPECT_EQ(utf8_code_points(""), cps{});
+    EXPECT_EQ(utf8_code_points("a\xff"
+                               "b"),
+              (cps{'a', 0xFFFD, 'b'}));
+    EXPECT_EQ(utf8_code_points("\x80"
+                               "a"),
+              (cps{0xFFFD, 'a'}))
+        << "a stray continuation byte";
+    EXPECT_EQ(utf8_code_points("x\xe2\x80"), (cps{'x', 0xFFFD})) << "cut short";
+    EXPECT_EQ(utf8_code_points("\xe2\x80z"), (cps{0xFFFD, 'z'})) << "cut short before z";
+    EXPECT_EQ(utf8_code_points("\xed\xa0\x80"), cps{0xFFFD}) << "a surrogate";
+    EXPECT_EQ(utf8_code_points("\xc0\xaf"), cps{0xFFFD}) << "an overlong '/'";
+    EXPECT_EQ(utf8_code_points("\xf4\x90\x80\x80"), cps{0xFFFD}) << "past U+10FFFF";
+}
+
+// The glyphs drawn are the characters': "é" is "e" with ink above it, "…" three dots on the
+// baseline, "Ω" is not ")" (what OpenImageIO 2.4 drew for each of them).
+TEST(TextPainter, AccentedAndNonLatinCharactersAreDrawnAsTheirGlyphs) {
+    const TextPainter text(find_label_font());
+    const int size = 32, baseline = 40;
+    const float white[4] = {1, 1, 1, 1};
+    auto drawn = [&](const std::string& s) {
+        Image image(96, 56, 4);
+        text.draw(image, 8, baseline, s, size, white);
+        return image;
+    };
+    auto inked = [](const Image& image, int x, int y) { return image.at(x, y)[0] > 96; };
+    auto top_row = [&](const Image& image) {
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x)
+                if (inked(image, x, y)) return y;
+        return image.height;
+    };
+    const Image e = drawn("e"), e_acute = drawn("\xc3\xa9"), paren = drawn(")");
+    const int e_top = top_row(e);
+    ASSERT_LT(e_top, baseline);
+    size_t above = 0, below_differ = 0, e_ink = 0;
+    for (int y = 0; y < e.height; ++y)
+        for (int x = 0; x < e.width; ++x) {
+            if (y < e_top - 1) above += inked(e_acute, x, y);
+            if (y >= e_top) below_differ += inked(e_acute, x, y) != inked(e, x, y);
+            e_ink += inked(e, x, y);
+        }
+    EXPECT_GT(above, 10u) << "the accent is drawn above the e";
+    EXPECT_LE(below_differ, e_ink / 20) << "below it, the e";
+    EXPECT_GT(differences(drawn("\xce\xa9"), paren).pixels, 40u) << "Omega is not ')'";
+    EXPECT_GT(differences(e_acute, paren).pixels, 40u);
+    // The ellipsis: three separate runs of ink columns, all in the rows just above the baseline.
+    const Image dots = drawn("\xe2\x80\xa6");
+    const int x_height = baseline - e_top;
+    int runs = 0;
+    bool in_run = false;
+    for (int x = 0; x < dots.width; ++x) {
+        bool any = false;
+        for (int y = 0; y < dots.height; ++y) {
+            if (!inked(dots, x, y)) continue;
+            any = true;
+            EXPECT_GE(y, baseline - x_height / 2) << "ink at row " << y << ", column " << x;
+            EXPECT_LE(y, baseline + 1);
+        }
+        runs += any && !in_run;
+        in_run = any;
+    }
+    EXPECT_EQ(runs, 3) << "three dots";
+    // Measured as drawn: a caption cut with the ellipsis fits its width.
+    const std::string cut = text.fit("a_very_long_name_that_does_not_fit", 15, 120);
+    EXPECT_EQ(cut.substr(cut.size() - 3), "\xe2\x80\xa6");
+    EXPECT_LE(text.width(cut, 15), 120);
+    EXPECT_GT(text.width(cut, 15), 100);
+}
+
+// A contact sheet's caption too wide for its cell keeps the time and the end of the name,
+// which tells keyframes apart ("wave_01", "wave_02"), and loses the middle of the name.
+TEST(TextPainter, CaptionsAreCutInTheMiddleOfTheName) {
+    const TextPainter text(find_label_font());
+    const int width = 116;  // a 120-pixel cell
+    const std::string a = text.fit_middle("wave_01", 15, width, " t=0.00");
+    const std::string b = text.fit_middle("wave_02", 15, width, " t=0.20");
+    EXPECT_EQ(a,
+              "wa\xe2\x80\xa6"
+              "01 t=0.00");
+    EXPECT_EQ(b,
+              "wa\xe2\x80\xa6"
+              "02 t=0.20");
+    EXPECT_LE(text.width(a, 15), width);
+    EXPECT_EQ(text.fit_middle("wave_01", 15, 400, " t=0.00"), "wave_01 t=0.00") << "it fits";
+    // Multi-byte characters are cut whole.
+    const std::string c = text.fit_middle("\xce\xa9\xd0\xbc\xd0\xb5\xd0\xb3\xd0\xb0_02", 15,
+                                          text.width("\xce\xa9\xd0\xbc\xe2\x80\xa6"
+                                                     "02 t=2",
+                                                     15),
+                                          " t=2");
+    EXPECT_EQ(c,
+              "\xce\xa9\xd0\xbc\xe2\x80\xa6"
+              "02 t=2");
+    // Not even the time fits: the whole caption is cut at its end.
+    const std::string d = text.fit_middle("wave_01", 15, 30, " t=0.00");
+    EXPECT_LE(text.width(d, 15), 30);
+    EXPECT_EQ(d.substr(d.size() - 3), "\xe2\x80\xa6");
 }
 
 }  // namespace
