@@ -142,12 +142,11 @@ RenderJob plan_render(const RenderFlags& s) {
     if (!s.contact_sheet.empty() && lower_extension(s.contact_sheet) != ".png")
         throw InputError("--contact-sheet " + s.contact_sheet + ": the sheet is a .png");
     job.contact_sheet = s.contact_sheet;
-    if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
-        throw InputError("--width/--height: 1 to 16384 pixels");
-    if (s.samples < 1 || s.samples > 64) throw InputError("--samples: 1 to 64");
-    if (!(s.fov > 1 && s.fov < 170)) throw InputError("--fov: degrees, between 1 and 170");
-    if (s.png_compression < 0 || s.png_compression > 9)
-        throw InputError("--png-compression: 0 (fastest) to 9 (smallest)");
+    check_range("--width", s.width, 1, 16384);
+    check_range("--height", s.height, 1, 16384);
+    check_range("--samples", s.samples, 1, 64);
+    check_number("--fov", s.fov, 1, 170, true);
+    check_range("--png-compression", s.png_compression, 0, 9);
     auto given = [&](const char* flag) { return s.given.count(flag) > 0; };
     if (given("--threads")) check_range("--threads", s.threads, 1, kMaxThreads);
     if (given("--encode-threads"))

@@ -310,9 +310,16 @@ TEST(PlanRender, ChecksBeforeAnyPoseIsRead) {
     EXPECT_EQ(with([](RenderFlags& f) { f.png_filter = "peath"; }),
               "--png-filter peath: expected none, sub, up, avg, paeth or adaptive (did you mean "
               "\"paeth\"?)");
-    EXPECT_EQ(with([](RenderFlags& f) { f.width = 0; }), "--width/--height: 1 to 16384 pixels");
-    EXPECT_EQ(with([](RenderFlags& f) { f.samples = 65; }), "--samples: 1 to 64");
-    EXPECT_EQ(with([](RenderFlags& f) { f.fov = 170; }), "--fov: degrees, between 1 and 170");
+    EXPECT_EQ(with([](RenderFlags& f) { f.width = 0; }),
+              "--width 0: expected a whole number from 1 to 16384");
+    EXPECT_EQ(with([](RenderFlags& f) { f.height = 100000; }),
+              "--height 100000: expected a whole number from 1 to 16384");
+    EXPECT_EQ(with([](RenderFlags& f) { f.samples = 65; }),
+              "--samples 65: expected a whole number from 1 to 64");
+    EXPECT_EQ(with([](RenderFlags& f) { f.fov = 170; }),
+              "--fov 170: expected a number above 1 and below 170");
+    EXPECT_EQ(with([](RenderFlags& f) { f.png_compression = 10; }),
+              "--png-compression 10: expected a whole number from 0 to 9");
     EXPECT_EQ(with([](RenderFlags& f) { f.background = "#12345"; }),
               "--background #12345: expected #RRGGBB or transparent");
     EXPECT_EQ(with([](RenderFlags& f) { f.animate = true; }).rfind("--animate goes with", 0), 0u);
