@@ -104,6 +104,18 @@ int main(int argc, char** argv) {
                      kb::did_you_mean(first, command_names).c_str(), names.c_str());
         return 2;
     }
+    // A flag before the command is one of keybake's own (--help, --version), or misspelt, or
+    // the command's, given too early: said so (not CLI11's "A subcommand is required").
+    if (first[0] == '-' && !app.get_option_no_throw(first.substr(0, first.find('=')))) {
+        std::fprintf(
+            stderr,
+            "Error: unknown option \"%s\"%s; the command comes first, its options "
+            "after it (commands: %s)\nRun 'keybake --help' for usage.\n",
+            first.c_str(),
+            first.rfind("--", 0) == 0 && first.size() > 3 ? flag_hint(app, first).c_str() : "",
+            names.c_str());
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

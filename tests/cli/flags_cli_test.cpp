@@ -55,6 +55,21 @@ TEST(FlagsCli, MistypedFlagGetsDidYouMean) {
     r = run_keybake({"bkae", d});
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("(did you mean \"bake\"?)"), std::string::npos) << r.err;
+    // Before the command: keybake's own flags, a misspelt one named, or the command's given
+    // too early (not "A subcommand is required").
+    r = run_keybake({"--versoin"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err.rfind("Error: unknown option \"--versoin\" (did you mean \"--version\"?); "
+                          "the command comes first",
+                          0),
+              0u)
+        << r.err;
+    r = run_keybake({"-q", "bake", d, "-o", d + "/a.glb"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err.rfind("Error: unknown option \"-q\"; the command comes first", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(d + "/a.glb"));
+    EXPECT_EQ(run_keybake({"--version"}).code, 0);
+    EXPECT_EQ(run_keybake({"--help"}).code, 0);
 }
 
 TEST(FlagsCli, VersionListsEveryOutputOfTheTable) {
