@@ -91,6 +91,9 @@ nlohmann::json run_render(const RenderFlags& s, PoseSet* given_poses, const RunH
         read = load_poses_streamed(
             input_paths(s.inputs, s.ext, {s.output, s.contact_sheet, s.html}), pool, warnings);
     PoseSet& poses = given_poses ? *given_poses : read;
+    if (poses.keyframe_count() > 0 && poses.face_count() == 0)
+        throw InputError(poses.names[0] +
+                         ": keybake render draws faces; the poses are a point cloud (no faces)");
     choose_texture(poses, "", s.no_texture, warnings);
     Timeline timeline = timeline_for(s.timing, poses.keyframe_count());
     const int64_t count = timeline.frame_count();

@@ -174,6 +174,30 @@ TEST(RenderCommand, FarmSplitsRenderTheFramesOfOneWholeRun) {
     }
 }
 
+// A point cloud has nothing to draw: exit 2 naming it, nothing written, as glTF output
+// refuses it (docs/input.md), for frames, a contact sheet and a dry run alike.
+TEST(RenderCommand, APointCloudIsExitTwoWithNothingWritten) {
+    std::string in = test::scratch_dir("render_points"),
+                out = test::scratch_dir("render_points_out");
+    for (int k = 0; k < 3; ++k) {
+        Mesh points;
+        points.positions = {0, 0, 0, 1, float(k), 0, 0, 1, 1};
+        test::write_test_ply(in + "/p" + std::to_string(k) + ".ply", points);
+    }
+    for (std::vector<std::string> o : {std::vector<std::string>{"-o", out + "/f_%02d.png"},
+                                       {"--contact-sheet", out + "/sheet.png"},
+                                       {"-o", out + "/f.png", "--pose", "0", "--dry-run"}}) {
+        std::vector<std::string> args = {"render", in};
+        args.insert(args.end(), o.begin(), o.end());
+        auto r = run_keybake(args);
+        EXPECT_EQ(r.code, 2) << o[1] << ": " << r.err;
+        EXPECT_EQ(r.err, "Error: " + in +
+                             "/p0.ply: keybake render draws faces; the poses are a "
+                             "point cloud (no faces)\n");
+        EXPECT_TRUE(fs::is_empty(out)) << o[1];
+    }
+}
+
 TEST(RenderCommand, SkipExistingRendersOnlyTheMissingFramesAndDryRunWritesNothing) {
     std::string dir = test::scratch_dir("render_skip");
     const std::vector<std::string> args = {wave_dir(), "-o", dir + "/f_%02d.png", "--width", "96",
