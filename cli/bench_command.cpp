@@ -8,6 +8,7 @@
 
 #include "bench/bench.h"
 #include "cli/command.h"
+#include "core/error.h"
 #include "core/thread_pool.h"
 
 namespace kb {
@@ -30,6 +31,12 @@ std::string number(double v) {
 }
 
 int run_bench(const BenchSettings& s) {
+    // The disk rows measure the disk --dir is on: a misspelt folder is an error, not a new
+    // folder on whatever disk its parent is on.
+    if (std::error_code ec; !s.dir.empty() && !std::filesystem::is_directory(s.dir, ec))
+        throw InputError("--dir " + s.dir +
+                         ": no such directory (the disk benchmarks write "
+                         "their files in a folder of their own inside it)");
     ThreadPool pool(s.threads);
     BenchOptions o;
     o.quick = s.quick;

@@ -72,6 +72,15 @@ TEST(FlagsCli, MistypedFlagGetsDidYouMean) {
     EXPECT_EQ(run_keybake({"--help"}).code, 0);
 }
 
+// bench --dir names the disk measured: a folder that is not there is exit 2, not made.
+TEST(FlagsCli, BenchDirMustExist) {
+    const std::string missing = test::scratch_dir("bench_dir") + "/no_such_folder";
+    auto r = run_keybake({"bench", "--dir", missing, "--only", "files", "--quick"});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("Error: --dir " + missing + ": no such directory", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(missing));
+}
+
 TEST(FlagsCli, VersionListsEveryOutputOfTheTable) {
     auto r = run_keybake({"--version"});
     ASSERT_EQ(r.code, 0);
