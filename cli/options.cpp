@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "core/error.h"
 #include "core/suggest.h"
@@ -191,6 +192,20 @@ BakePlan plan_bake(const BakeFlags& f) {
     if (!plan.format) throw InputError(unknown_output_message(f.output, OutputCommand::bake));
     plan.sink.path = f.output;
     plan.sink.pattern = output_pattern(*plan.format, f.output);
+    // A flag of one output type given for another would do nothing: refused, as a flag that
+    // does nothing lies (given on the command line, or set off its default from Python).
+    const std::string_view type = plan.format->name;
+    const bool gltf = type == "glb" || type == "gltf";
+    const std::pair<const char*, bool> gltf_flags[] = {{"--gltf-curve", f.gltf_curve != "sampled"},
+                                                       {"--sparse", f.sparse != "auto"},
+                                                       {"--compress", f.compress},
+                                                       {"--up", f.up != "y"}};
+    for (auto [flag, set] : gltf_flags)
+        if (!gltf && (set || f.given.count(flag)))
+            throw InputError(std::string(flag) +
+                             " is for glTF output (-o anim.glb or anim.gltf), not " + f.output);
+    if (type != "ply" && (f.ascii || f.given.count("--ascii")))
+        throw InputError("--ascii is for PLY output (-o frames/frame_%04d.ply), not " + f.output);
     if (f.overwrite && f.no_overwrite)
         throw InputError("-y/--overwrite and -n/--no-overwrite: give one of them");
     if (f.skip_existing && f.overwrite)

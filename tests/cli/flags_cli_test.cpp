@@ -47,6 +47,39 @@ TEST(FlagsCli, OutOfRangeAndContradictoryValuesAreOneLineExit2) {
         }
 }
 
+// A flag of one output type given for another would do nothing: exit 2 naming it, one line,
+// nothing written; with its own type it is taken.
+TEST(FlagsCli, FlagsOfAnotherOutputTypeAreExit2) {
+    std::string d = tetra_dir("flags_type");
+    const std::string out = d + "/out";
+    const std::vector<std::vector<std::string>> gltf_only = {{"--compress"},
+                                                             {"--up", "z"},
+                                                             {"--up", "y"},
+                                                             {"--sparse", "off"},
+                                                             {"--gltf-curve", "exact"}};
+    for (const std::string& o : test::every_bake_output(out)) {
+        const std::string ext = fs::path(o).extension().string();
+        const bool gltf = ext == ".glb" || ext == ".gltf", ply = ext == ".ply";
+        std::vector<std::vector<std::string>> cases = gltf_only;
+        cases.push_back({"--ascii"});
+        for (const auto& extra : cases) {
+            const bool fits = extra[0] == "--ascii" ? ply : gltf;
+            std::vector<std::string> args = {"bake", d, "-o", o, "-q"};
+            args.insert(args.end(), extra.begin(), extra.end());
+            auto r = run_keybake(args);
+            if (fits) {
+                EXPECT_EQ(r.code, 0) << extra[0] << " " << o << ": " << r.err;
+                continue;
+            }
+            EXPECT_EQ(r.code, 2) << extra[0] << " " << o << ": " << r.err;
+            EXPECT_EQ(lines(r.err), 1u) << r.err;
+            EXPECT_EQ(r.err.rfind("Error: " + extra[0] + " is for ", 0), 0u) << r.err;
+            EXPECT_NE(r.err.find("not " + o), std::string::npos) << r.err;
+        }
+        fs::remove_all(out);
+    }
+}
+
 TEST(FlagsCli, MistypedFlagGetsDidYouMean) {
     std::string d = tetra_dir("flags_typo");
     auto r = run_keybake({"bake", d, "-o", d + "/a.glb", "--shceme", "linear"});
