@@ -201,15 +201,22 @@ nlohmann::json run_render(const RenderFlags& s, PoseSet* given_poses, const RunH
     }
     double total = seconds_since(start);
 
-    if (!s.quiet)
+    if (!s.quiet && !s.output.empty())
         std::fprintf(stderr,
                      "Rendered %lld frame(s) of %zu vertices at %dx%d (%d samples) with %s in "
-                     "%.2f s (render %.2f s, encode %.2f s on workers) -> %s%s\n",
+                     "%.2f s (render %.2f s, encode %.2f s on workers) -> %s%s%s%s\n",
                      (long long)frames, poses.vertex_count(), s.width, s.height, report.samples,
                      report.gl_renderer.c_str(), total, report.render_seconds,
-                     report.encode_seconds,
-                     s.output.empty() ? s.contact_sheet.c_str() : s.output.c_str(),
-                     kept ? (" (" + std::to_string(kept) + " already there, kept)").c_str() : "");
+                     report.encode_seconds, s.output.c_str(),
+                     kept ? (" (" + std::to_string(kept) + " already there, kept)").c_str() : "",
+                     s.contact_sheet.empty() ? "" : ", and the contact sheet -> ",
+                     s.contact_sheet.c_str());
+    else if (!s.quiet)  // a contact sheet alone: its cells, not the frame size
+        std::fprintf(stderr,
+                     "Rendered a contact sheet of %zu keyframe(s) of %zu vertices in %s cells with "
+                     "%s in %.2f s -> %s\n",
+                     poses.keyframe_count(), poses.vertex_count(), s.sheet_cell.c_str(),
+                     report.gl_renderer.c_str(), total, s.contact_sheet.c_str());
     nlohmann::json j = {
         {"frames", frames},
         {"first_frame", job.range.first},
