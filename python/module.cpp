@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -135,6 +136,24 @@ void warn_all(const std::vector<std::string>& warnings) {
 }
 
 // ---- Poses ---------------------------------------------------------------------------------
+
+// The lock of one Poses: write() and render() on a Poses run one at a time (the run drops
+// the texture coordinates or textures for itself, then gives the originals back), and the
+// uvs and texture properties wait for the run to end. By address, for the life of the
+// module: an address used again later shares its lock.
+std::mutex& lock_of(const PoseSet& set) {
+    static std::mutex registry;
+    static std::map<const PoseSet*, std::mutex> locks;
+    std::lock_guard<std::mutex> guard(registry);
+    return locks[&set];
+}
+
+// lock_of(set) held, taken with the GIL released (a run on another thread may need the GIL
+// to poll Ctrl-C before it lets go): for the properties a run changes while it runs.
+std::unique_lock<std::mutex> lock_outside_gil(const PoseSet& set) {
+    py::gil_scoped_release nogil;
+    return std::unique_lock<std::mutex>(lock_of(set));
+}
 
 // A read-only numpy view of `data` owned by `owner` (kept alive by the array).
 py::array view(const float* data, std::vector<py::ssize_t> shape, const py::object& owner) {
@@ -428,7 +447,14 @@ public:
     explicit FrameIterator(std::unique_ptr<Run> run)
         : run_(std::move(run)), f_(run_->range.first) {}
 
+    // One next() at a time (threads sharing the iterator take turns; its backend and pool
+    // blend one frame at a time), waited for with the GIL released.
     py::tuple next() {
+        std::unique_lock<std::mutex> turn;
+        {
+            py::gil_scoped_release nogil;
+            turn = std::unique_lock<std::mutex>(*mutex_);
+        }
         if (f_ >= run_->range.last) throw py::stop_iteration();
         const int64_t f = f_++;
         BakeContext context{*run_->poses, run_->timeline, run_->scheme, run_->range};
@@ -447,6 +473,7 @@ public:
 private:
     std::unique_ptr<Run> run_;
     int64_t f_;
+    std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();  // movable iterator
 };
 
 // ---- writing -------------------------------------------------------------------------------
@@ -472,17 +499,25 @@ py::object run_command(const Poses& given, bool quiet, std::mutex* serial, Comma
         if (!given) {
             summary = command(nullptr, hooks);
         } else {
+            // The run works on copies of what it may drop; the originals wait here and go
+            // back after it, in the same buffers (a numpy view of Poses.uvs points into
+            // them), while other runs on this Poses wait.
+            std::lock_guard<std::mutex> own(lock_of(*given));
             struct Restore {
                 PoseSet& set;
                 std::vector<float> uvs;
                 std::string texture;
                 std::vector<Material> materials;  // and each one's texture
-                ~Restore() {
-                    set.uvs.swap(uvs);
-                    set.texture.swap(texture);
-                    set.materials.swap(materials);
+                explicit Restore(PoseSet& s)
+                    : set(s), uvs(std::move(s.uvs)), texture(s.texture), materials(s.materials) {
+                    set.uvs = uvs;
                 }
-            } restore{*given, given->uvs, given->texture, given->materials};
+                ~Restore() {
+                    set.uvs = std::move(uvs);
+                    set.texture = std::move(texture);
+                    set.materials = std::move(materials);
+                }
+            } restore(*given);
             summary = command(given.get(), hooks);
         }
     } catch (const Interrupted&) {
@@ -729,6 +764,7 @@ a non-finite value or a face index out of range.)doc")
             "uvs",
             [](py::object self) -> py::object {
                 const PoseSet& s = self.cast<const PoseSet&>();
+                auto lock = lock_outside_gil(s);  // not the copy a run works on
                 if (!s.has_uvs()) return py::none();
                 return view(s.uvs.data(), {py::ssize_t(s.vertex_count()), 2}, self);
             },
@@ -762,7 +798,13 @@ a non-finite value or a face index out of range.)doc")
         .def_property_readonly("vertex_count", &PoseSet::vertex_count)
         .def_property_readonly("face_count", &PoseSet::face_count)
         .def_readonly("names", &PoseSet::names, "One name per pose (the input paths)")
-        .def_readonly("texture", &PoseSet::texture, "The base colour texture file, or ''")
+        .def_property_readonly(
+            "texture",
+            [](const PoseSet& s) {
+                auto lock = lock_outside_gil(s);
+                return s.texture;
+            },
+            "The base colour texture file, or ''")
         .def("__len__", &PoseSet::keyframe_count)
         .def("__repr__", [](const PoseSet& s) {
             return "<keybake.Poses: " + std::to_string(s.keyframe_count()) + " poses of " +

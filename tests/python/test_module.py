@@ -242,6 +242,62 @@ def test_write_from_arrays_and_dry_run(tube_arrays, tmp_path):
     assert b"TEXCOORD_0" in data and b"TEXCOORD_0" not in (tmp_path / "plain.glb").read_bytes()
 
 
+def test_views_outlive_writes_and_threads_share_poses(tube_arrays, tmp_path):
+    """A view of Poses.uvs taken before a write stays valid after it (the write works on a
+    copy), and writes of one Poses on several threads, with and without no_texture, each
+    get the Poses as they are: every .glb keeps its UVs, and so do the Poses."""
+    positions, faces, uvs, _ = tube_arrays
+    poses = keybake.Poses.from_arrays(positions, faces, uvs=uvs)
+    view = poses.uvs
+    keybake.write(poses, tmp_path / "a.glb")
+    keybake.write(poses, tmp_path / "b.glb", dry_run=True)
+    keybake.write(poses, tmp_path / "c.pc2", no_texture=True)
+    junk = [bytearray(b"\xff" * view.nbytes) for _ in range(64)]  # reuse what was freed
+    np.testing.assert_array_equal(view, uvs.astype(np.float32))
+    assert poses.uvs.__array_interface__["data"][0] == view.__array_interface__["data"][0]
+    del junk
+
+    def plain(i):
+        keybake.write(poses, tmp_path / f"plain{i}.pc2", no_texture=True, threads=1)
+
+    def textured(i):
+        keybake.write(poses, tmp_path / f"tex{i}.glb", threads=1)
+        return b"TEXCOORD_0" in (tmp_path / f"tex{i}.glb").read_bytes()
+
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        jobs = [pool.submit(plain if i % 2 else textured, i) for i in range(24)]
+        results = [j.result() for j in jobs]
+    assert all(results[0::2]), "a textured write lost its UVs to a no_texture one"
+    np.testing.assert_array_equal(poses.uvs, uvs.astype(np.float32))
+
+
+def test_one_frames_iterator_shared_by_threads():
+    """Threads that share one frames() iterator take turns: every frame once, each equal to
+    bake()'s (it deadlocked, or blended frames into one another)."""
+    positions, faces, _, _ = tube(rings=300, around=200, poses=5)  # 60k vertices
+    poses = keybake.Poses.from_arrays(positions, faces)
+    for threads in (None, 1):
+        ref = keybake.bake(poses, scheme="catmull-rom", fps=60, threads=threads)
+        it = keybake.frames(poses, scheme="catmull-rom", fps=60, threads=threads)
+        got, lock = {}, threading.Lock()
+
+        def drain():
+            for f, _, pos in it:
+                with lock:
+                    assert f not in got
+                    got[f] = pos
+
+        workers = [threading.Thread(target=drain, daemon=True) for _ in range(3)]
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join(timeout=30)
+            assert not w.is_alive(), "the iterator deadlocked"
+        assert sorted(got) == list(range(len(ref)))
+        for f, pos in got.items():
+            np.testing.assert_array_equal(pos, ref[f])
+
+
 def test_warnings_are_python_warnings(tmp_path, tube_arrays):
     positions, faces, uvs, _ = tube_arrays
     poses = keybake.Poses.from_arrays(positions, faces, uvs=uvs, texture=str(tmp_path / "gone.png"))
