@@ -133,11 +133,16 @@ def pose_set(keybake, objects, with_uvs):
                                      names=[o.name for o in objects])
 
 
-def timing(settings):
+def timing(keybake, settings):
+    """(duration, times) of the panel: a Duration and Times together are refused, as keybake
+    bake refuses --duration with --times (one would be ignored)."""
     times = None
     if settings.times.strip():
         times = [float(x) for x in re.split(r"[,\s]+", settings.times.strip())]
-    duration = settings.duration if settings.duration > 0 and times is None else None
+    if times is not None and settings.duration > 0:
+        raise keybake.InputError("Duration and Times: give one of them (Times sets the keyframe "
+                                 "times; set Duration to 0)")
+    duration = settings.duration if settings.duration > 0 else None
     return duration, times
 
 
@@ -159,7 +164,7 @@ def add_shape_key_object(keybake, context, objects, poses, settings):
     """A new object with pose 0 as its basis and one shape key per other keyframe, whose Value
     curves are the scheme's weights: the evaluated mesh at scene frame start + f is keybake's
     frame f (sampled: a key per frame; exact: Bezier keys at the scheme's piece boundaries)."""
-    duration, times = timing(settings)
+    duration, times = timing(keybake, settings)
     keys = keybake.key_times(poses, duration=duration, times=times)
     scheme, fps, start = settings.scheme, settings.fps, settings.frame_start
     if settings.curve == "EXACT" and keybake.degree(scheme, poses.count) > 3:
@@ -172,6 +177,8 @@ def add_shape_key_object(keybake, context, objects, poses, settings):
     obj = bpy.data.objects.new(src.name + "_keybake", mesh)
     obj.matrix_world = src.matrix_world.copy()
     context.collection.objects.link(obj)
+    if mesh.shape_keys:  # the first pose's own shape keys are not keyframes: dropped
+        obj.shape_key_clear()
     basis = obj.shape_key_add(name="Basis", from_mix=False)
     basis.data.foreach_set("co", poses.positions[0].ravel())
     obj.data.shape_keys.use_relative = True
@@ -179,8 +186,8 @@ def add_shape_key_object(keybake, context, objects, poses, settings):
     obj.data.shape_keys.animation_data_create().action = action
     # F(t) = sum_k w_k(t) K_k = K_0 + sum_{k>=1} w_k(t) (K_k - K_0), since the weights sum to 1.
     for k in range(1, poses.count):
-        key = obj.shape_key_add(name=os.path.splitext(os.path.basename(poses.names[k]))[0],
-                                from_mix=False)
+        # The pose object's name as it is ("Pose.003": Blender's numbered copies keep theirs).
+        key = obj.shape_key_add(name=poses.names[k], from_mix=False)
         key.data.foreach_set("co", poses.positions[k].ravel())
         key.slider_min, key.slider_max = -10.0, 10.0  # catmull-rom and friends overshoot
         curve = action.fcurves.new(f'key_blocks["{key.name}"].value')
@@ -276,10 +283,14 @@ class KEYBAKE_OT_bake(bpy.types.Operator):
                 obj = add_shape_key_object(keybake, context, objects, poses, settings)
                 self.report({"INFO"}, f"keybake: {obj.name} from {poses.count} keyframes")
             else:
-                duration, times = timing(settings)
+                duration, times = timing(keybake, settings)
                 path = bpy.path.abspath(settings.filepath)
+                # Blender is Z-up and glTF Y-up: keybake rotates the poses as Blender's own
+                # glTF exporter does. Other files keep Blender's axes (a PC2 goes back into
+                # Blender's Mesh Cache modifier).
+                gltf = path.lower().endswith((".glb", ".gltf"))
                 summary = keybake.write(poses, path, scheme=settings.scheme, fps=settings.fps,
-                                        duration=duration, times=times)
+                                        duration=duration, times=times, up="z" if gltf else "y")
                 for w in summary["warnings"]:
                     self.report({"WARNING"}, w)
                 self.report({"INFO"}, f"keybake: {summary['frames']} frames -> {path}")

@@ -152,6 +152,37 @@ def main(tmp):
     prim = gltf["meshes"][0]["primitives"][0]
     check(len(prim["targets"]) == 4 and "TEXCOORD_0" in prim["attributes"] and gltf["animations"],
           "glb: 4 morph targets, TEXCOORD_0, an animation")
+    # Blender is Z-up, glTF Y-up: the base is pose 0 turned (x, y, z) -> (x, z, -y), as
+    # Blender's own exporter writes it.
+    base = gltf["accessors"][prim["attributes"]["POSITION"]]
+    p0 = positions[0].astype(np.float32)
+    turned = np.stack([p0[:, 0], p0[:, 2], -p0[:, 1]], axis=1)
+    check(np.allclose(base["min"], turned.min(axis=0), atol=1e-6)
+          and np.allclose(base["max"], turned.max(axis=0), atol=1e-6),
+          f"glb: Y-up ({base['min']} .. {base['max']})")
+    # Duration and Times together are refused (keybake bake refuses --duration with --times).
+    s.duration, s.times = 2.0, "0,1,2,3,4"
+    try:
+        bpy.ops.keybake.bake()
+        check(False, "Duration with Times is refused")
+    except RuntimeError as e:
+        check("Duration and Times" in str(e), f"Duration with Times is refused: {e}")
+    s.duration, s.times = 0.0, ""
+
+    # Blender's numbered names are the shape keys' names as they are, and the first pose's
+    # own shape keys are not carried over: basis + one key per other pose.
+    named = make_poses(positions, faces, names=["Pose", "Pose.001", "Pose.002", "Pose.003", "Pose.004"])
+    named[0].shape_key_add(name="Basis")
+    named[0].shape_key_add(name="Smile")
+    select(named)
+    obj = bake_into_shape_keys("bezier2", "SAMPLED")
+    check([k.name for k in obj.data.shape_keys.key_blocks]
+          == ["Basis", "Pose.001", "Pose.002", "Pose.003", "Pose.004"],
+          f"shape keys named after the poses ({[k.name for k in obj.data.shape_keys.key_blocks]})")
+    compare(obj, keybake.bake(poses, fps=24), 1e-5, "poses with Blender's numbered names")
+    bpy.data.objects.remove(obj)
+    for o in named:
+        bpy.data.objects.remove(o)
 
     # A pose whose faces differ is refused naming it.
     bad = make_poses(positions[:1], [f[::-1] for f in faces], names=["odd_pose"])
