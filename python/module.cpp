@@ -302,11 +302,25 @@ Poses from_arrays(const py::object& positions, const py::object& faces, const py
         const size_t count = per_pose ? p : 1;
         KeyArrays rgb;
         copy_floats(colors, "colors", c, rgb, count, channels * m);
+        // uint8 and uint16 colours are normalized, 0..255 and 0..65535, as PLY's uchar and
+        // ushort colours (and trimesh's vertex_colors) are; any other dtype is 0..1.
+        const py::dtype dtype = py::module_::import("numpy").attr("asarray")(colors).attr("dtype");
+        const float scale = dtype.kind() != 'u'     ? 1.0f
+                            : dtype.itemsize() == 1 ? 1.0f / 255
+                            : dtype.itemsize() == 2 ? 1.0f / 65535
+                                                    : 1.0f;
         set->colors.assign(count, 4 * m);
         for (size_t k = 0; k < count; ++k)
             for (size_t v = 0; v < m; ++v)
-                for (size_t ch = 0; ch < 4; ++ch)
-                    set->colors[k][4 * v + ch] = ch < channels ? rgb[k][channels * v + ch] : 1.0f;
+                for (size_t ch = 0; ch < 4; ++ch) {
+                    const float value = ch < channels ? rgb[k][channels * v + ch] * scale : 1.0f;
+                    if (!(value >= 0 && value <= 1))
+                        throw InputError("colors: " + std::to_string(rgb[k][channels * v + ch]) +
+                                         " at pose " + std::to_string(k) + ", vertex " +
+                                         std::to_string(v) + ", channel " + std::to_string(ch) +
+                                         ": expected 0..1 (or a uint8 array, 0..255)");
+                    set->colors[k][4 * v + ch] = value;
+                }
     }
     if (!uvs.is_none()) {
         std::vector<py::ssize_t> u = float_shape(uvs, "uvs", {2});
@@ -735,7 +749,7 @@ texture coordinates. Make one with keybake.read_poses(paths) or Poses.from_array
 Poses from numpy data. positions: (poses, vertices, 3), any float or integer dtype, any
 layout (converted once to float32). faces: an (f, n) integer array (triangles: n = 3) or a
 sequence of index sequences (polygons of any size >= 3). colors: (vertices, 3|4) for every
-pose, or (poses, vertices, 3|4) to blend them, in 0..1. uvs: (vertices, 2), v up; or
+pose, or (poses, vertices, 3|4) to blend them, in 0..1 (uint8: 0..255, uint16: 0..65535). uvs: (vertices, 2), v up; or
 corner_uvs: (corners, 2), one per face corner in face order (Blender's UV layers, MeshLab's
 texcoord), split into per-vertex UVs at seams as the readers do (vertex_count grows). names: one
 per pose (messages and glTF target names; default pose_0, pose_1, ...). texture: the base

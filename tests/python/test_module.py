@@ -152,10 +152,26 @@ def test_bad_arrays_raise_input_error(tube_arrays):
         (lambda: keybake.Poses.from_arrays(positions, faces, names=["a", "b"]), "2 names for 7"),
         (lambda: keybake.Poses.from_arrays(positions.astype(str), faces), "expected numbers"),
         (lambda: keybake.bake(keybake.Poses.from_arrays(positions[:1], faces)), "at least 2"),
+        (lambda: keybake.Poses.from_arrays(positions, faces, colors=np.full((2880, 3), 128.0)),
+         r"colors: 128\.0+ at pose 0, vertex 0, channel 0: expected 0\.\.1"),
+        (lambda: keybake.Poses.from_arrays(positions, faces, colors=-np.ones((2880, 4))),
+         "expected 0..1"),
     ]
     for call, text in cases:
         with pytest.raises(keybake.InputError, match=text):
             call()
+
+
+def test_integer_colours_are_normalized(tube_arrays):
+    """uint8 colours (PLY's uchar, trimesh's vertex_colors) are 0..255, uint16 0..65535."""
+    positions, faces, _, _ = tube_arrays
+    rgba = np.random.RandomState(1).randint(0, 256, (2880, 4)).astype(np.uint8)
+    a = keybake.Poses.from_arrays(positions, faces, colors=rgba)
+    np.testing.assert_allclose(a.colors[0], rgba / np.float32(255), rtol=1e-6)
+    b = keybake.Poses.from_arrays(positions, faces, colors=rgba.astype(np.uint16) * 257)
+    np.testing.assert_allclose(b.colors[0], a.colors[0], rtol=1e-6)
+    c = keybake.Poses.from_arrays(positions, faces, colors=(rgba[:, :3] > 127).astype(np.int64))
+    np.testing.assert_array_equal(c.colors[0, :, :3], (rgba[:, :3] > 127).astype(np.float32))
 
 
 def test_errors_carry_the_cli_messages(pose_dir, tmp_path):
