@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <climits>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -251,8 +252,10 @@ Poses from_arrays(const py::object& positions, const py::object& faces, const py
     auto add_index = [&](long long v, size_t face) {
         if (v < 0 || uint64_t(v) >= m)
             throw InputError("faces[" + std::to_string(face) + "]: vertex index " +
-                             std::to_string(v) + " out of range (" + std::to_string(m) +
-                             " vertices)");
+                             (v == LLONG_MAX   ? std::string("past 2^63")
+                              : v == LLONG_MIN ? std::string("below -2^63")
+                                               : std::to_string(v)) +
+                             " out of range (" + std::to_string(m) + " vertices)");
         set->face_indices.push_back(uint32_t(v));
     };
     auto end_face = [&](size_t face, size_t n) {
@@ -269,20 +272,44 @@ Poses from_arrays(const py::object& positions, const py::object& faces, const py
         if (a.ndim() != 2)
             throw InputError("faces: expected an (faces, n) array or a list of faces, got " +
                              std::to_string(a.ndim()) + " dimensions");
-        auto idx = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(a);
         const size_t f = size_t(a.shape(0)), n = size_t(a.shape(1));
-        const long long* d = idx.data();
         set->face_indices.reserve(f * n);
-        for (size_t i = 0; i < f; ++i) {
-            for (size_t c = 0; c < n; ++c) add_index(d[i * n + c], i);
-            end_face(i, n);
-        }
+        // Unsigned indices as unsigned (a uint64 index past 2^63 is out of range, not negative).
+        auto add_all = [&](const auto* d, auto as_index) {
+            for (size_t i = 0; i < f; ++i) {
+                for (size_t c = 0; c < n; ++c) add_index(as_index(d[i * n + c]), i);
+                end_face(i, n);
+            }
+        };
+        constexpr auto flags = py::array::c_style | py::array::forcecast;
+        if (a.dtype().kind() == 'u')
+            add_all(py::array_t<unsigned long long, flags>::ensure(a).data(),
+                    [](unsigned long long v) {
+                        return v > uint64_t(LLONG_MAX) ? LLONG_MAX : (long long)v;
+                    });
+        else
+            add_all(py::array_t<long long, flags>::ensure(a).data(), [](long long v) { return v; });
     } else {
+        // Each index a whole number (int, a numpy integer, anything with __index__): not a
+        // float or a string, which int() would truncate or parse.
+        auto list_index = [&](py::handle v, size_t face) {
+            PyObject* index = PyNumber_Index(v.ptr());
+            if (!index) {
+                PyErr_Clear();
+                throw InputError("faces[" + std::to_string(face) +
+                                 "]: " + std::string(py::repr(v)) +
+                                 " is not a vertex index (a whole number)");
+            }
+            int overflow = 0;
+            const long long value = PyLong_AsLongLongAndOverflow(index, &overflow);
+            Py_DECREF(index);
+            return overflow > 0 ? LLONG_MAX : overflow < 0 ? LLONG_MIN : value;
+        };
         size_t i = 0;
         for (py::handle face : faces) {
             size_t n = 0;
             for (py::handle v : face) {
-                add_index(py::int_(py::reinterpret_borrow<py::object>(v)).cast<long long>(), i);
+                add_index(list_index(v, i), i);
                 ++n;
             }
             end_face(i++, n);
