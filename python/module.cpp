@@ -70,6 +70,12 @@ std::string times_text(const std::optional<std::vector<double>>& times) {
     return text;
 }
 
+// A whole number: an int or a numpy integer (anything with __index__), not a bool.
+bool is_whole_number(const py::handle& h) {
+    return !py::isinstance<py::bool_>(h) &&
+           !py::isinstance(h, py::module_::import("numpy").attr("bool_")) && PyIndex_Check(h.ptr());
+}
+
 // `frames`: None, "A:B" (as --frames), an int (that frame), (a, b) with either side None, or
 // range(a, b) (step 1).
 std::string frames_text(const py::object& frames) {
@@ -77,12 +83,12 @@ std::string frames_text(const py::object& frames) {
     if (py::isinstance<py::str>(frames)) return frames.cast<std::string>();
     auto side = [](const py::handle& h) -> std::string {
         if (h.is_none()) return "";
-        if (!py::isinstance<py::int_>(h))
+        if (!is_whole_number(h))
             throw InputError("frames: expected whole numbers, got " +
                              std::string(py::str(py::repr(h))));
-        return std::to_string(h.cast<long long>());
+        return std::string(py::str(py::reinterpret_steal<py::object>(PyNumber_Index(h.ptr()))));
     };
-    if (py::isinstance<py::int_>(frames)) return side(frames);
+    if (is_whole_number(frames)) return side(frames);
     if (py::isinstance(frames, py::module_::import("builtins").attr("range"))) {
         if (frames.attr("step").cast<long long>() != 1)
             throw InputError("frames: a range of step 1, got " +
@@ -628,8 +634,8 @@ T option_value(const py::handle& h, const char* name) {
         if constexpr (std::is_same_v<T, bool>) {
             if (!py::isinstance<py::bool_>(h)) throw py::cast_error();
         } else if constexpr (std::is_integral_v<T>) {
-            if (py::isinstance<py::bool_>(h) || !py::isinstance<py::int_>(h))
-                throw py::cast_error();
+            if (!is_whole_number(h)) throw py::cast_error();
+            return py::reinterpret_steal<py::object>(PyNumber_Index(h.ptr())).cast<T>();
         }
         if constexpr (std::is_same_v<T, std::string>)
             if (!py::isinstance<py::str>(h)) return path_string(h);

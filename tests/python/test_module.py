@@ -117,6 +117,14 @@ def test_frames_iterates_what_bake_returns(pose_dir):
     np.testing.assert_allclose([t for _, t, _ in seen], keybake.timeline(poses, frames=(5, 12)))
     for i, (_, _, p) in enumerate(seen):
         np.testing.assert_array_equal(p, whole[i])
+    # numpy integers are frame numbers too; a bool or a float is not.
+    np.testing.assert_array_equal(keybake.bake(poses, scheme="catmull-rom",
+                                               frames=(np.int64(5), np.int32(12))), whole)
+    np.testing.assert_array_equal(keybake.bake(poses, frames=np.int64(3)),
+                                  keybake.bake(poses, frames=3))
+    for bad in (True, np.True_, 2.0):
+        with pytest.raises(keybake.InputError, match="frames: expected"):
+            keybake.bake(poses, frames=bad)
 
 
 def test_from_arrays_gives_the_frames_of_the_files(pose_dir, tube_arrays):

@@ -1,6 +1,7 @@
 """keybake.render: the renderer plugin driven from Python gives the CLI's bytes and summary."""
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -60,6 +61,11 @@ def test_render_options_are_checked(pose_dir, tmp_path):
         keybake.render(poses, tmp_path / "f_%04d.png", widht=64)
     with pytest.raises(keybake.InputError, match="width='wide': expected a whole number"):
         keybake.render(poses, tmp_path / "f_%04d.png", width="wide")
+    with pytest.raises(keybake.InputError, match="width=True: expected a whole number"):
+        keybake.render(poses, tmp_path / "f_%04d.png", width=True)
+    s = keybake.render(poses, tmp_path / "np" / "still.png", pose=0, width=np.int64(40), height=30)
+    assert (s["width"], s["height"]) == (40, 30)
+    shutil.rmtree(tmp_path / "np")
     with pytest.raises(keybake.InputError, match="--turntable"):
         keybake.render(poses, tmp_path / "f_%04d.png", turntable=0)
     with pytest.raises(keybake.InputError, match="anim.xyz"):
