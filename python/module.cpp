@@ -404,6 +404,7 @@ std::vector<std::pair<uint32_t, double>> weights(const std::string& scheme,
     Scheme s = scheme_for(scheme);
     Timeline timeline = make_timeline(times.size(), 0, times, 30);  // checks the times
     if (times.size() < 2) throw InputError("key_times: at least 2 keyframe times are needed");
+    check_key_time("t", t, timeline);  // as --time: a finite time within the keyframes'
     std::vector<std::pair<uint32_t, double>> out;
     for (const KeyWeight& kw : scheme_weights(s, timeline.key_times, t))
         out.emplace_back(kw.key, kw.weight);
@@ -873,7 +874,8 @@ one's vertices and faces. Raises keybake.InputError naming the file and the prob
           "The times of the frames a bake with these settings produces (float64 array): "
           "t_f = t_0 + f / fps for the frames selected (frames: \"A:B\", F, (A, B), range)");
     m.def("weights", &weights, "scheme"_a, "key_times"_a, "t"_a,
-          "The scheme's keyframe weights at time t: a list of (keyframe, weight), summing to 1");
+          "The scheme's keyframe weights at time t (from the first keyframe time to the last): a "
+          "list of (keyframe, weight), summing to 1");
 
     m.def("segment_times", &segment_times, "scheme"_a, "key_times"_a,
           "The times where the scheme's polynomial pieces meet (first and last keyframe time "

@@ -91,6 +91,11 @@ def test_bake_equals_the_float64_reference(pose_dir):
     w = keybake.weights("bezier2", keys, times[7])
     assert abs(sum(x for _, x in w) - 1.0) < 1e-12
     np.testing.assert_allclose(sum(x * ref_positions[k] for k, x in w), frames[7], atol=1e-6)
+    # A time outside the keyframes', or not a number, is refused as --time refuses it.
+    assert keybake.weights("bezier2", keys, keys[-1]) == [(len(keys) - 1, 1.0)]
+    for t in (float("nan"), keys[-1] + 1, -1.0, float("inf")):
+        with pytest.raises(keybake.InputError, match="outside the keyframe times"):
+            keybake.weights("bezier2", keys, t)
 
 
 @pytest.mark.parametrize("scheme", ["bezier2", "linear", "catmull-rom", "bspline",
