@@ -43,17 +43,21 @@ using Poses = std::shared_ptr<PoseSet>;
 // ---- arguments -> the CLI's settings ------------------------------------------------------
 
 // A path argument: str or os.PathLike.
+// A str, bytes (decoded as the file system does: os.fsdecode) or os.PathLike path.
 std::string path_string(const py::handle& p) {
-    return py::str(py::module_::import("os").attr("fspath")(p));
+    return py::str(py::module_::import("os").attr("fsdecode")(p));
 }
 
-// One path or a sequence of them (files, directories, @lists, as on the command line).
+// One path or a sequence of them (files, directories, @lists, as on the command line); none
+// at all is an InputError, as `keybake bake` with no inputs.
 std::vector<std::string> path_list(const py::object& paths) {
     std::vector<std::string> out;
-    if (py::isinstance<py::str>(paths) || py::hasattr(paths, "__fspath__"))
+    if (py::isinstance<py::str>(paths) || py::isinstance<py::bytes>(paths) ||
+        py::hasattr(paths, "__fspath__"))
         out.push_back(path_string(paths));
     else
         for (py::handle p : paths) out.push_back(path_string(p));
+    if (out.empty()) throw InputError("no poses: give pose files, folders or @lists");
     return out;
 }
 

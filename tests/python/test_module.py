@@ -205,6 +205,11 @@ def test_errors_carry_the_cli_messages(pose_dir, tmp_path):
         keybake.bake(poses, times=[0, 1, 2])
     with pytest.raises(keybake.InputError, match="--frames"):
         keybake.bake(poses, frames="40:50")
+    for call in (lambda: keybake.read_poses([]), lambda: keybake.write([], tmp_path / "a.glb")):
+        with pytest.raises(keybake.InputError, match="no poses"):
+            call()
+    # A bytes path is a path, as os.fsdecode reads it.
+    assert keybake.read_poses(os.fsencode(str(pose_dir))).count == poses.count
     with pytest.raises(keybake.UnavailableError, match="--device cuda"):
         keybake.bake(poses, device="cuda")
     with pytest.raises(keybake.InputError, match="no such file|does not exist|not found"):
