@@ -588,8 +588,10 @@ py::object write_outputs(const py::object& poses, const py::object& output,
                          std::optional<int> threads, int cuda_block, const std::string& gltf_curve,
                          const std::string& sparse, const std::string& up, bool compress,
                          bool ascii, const py::object& texture, bool no_texture, bool overwrite,
-                         bool skip_existing, bool clean, bool dry_run, bool quiet) {
+                         bool skip_existing, bool clean, bool dry_run, bool quiet,
+                         const std::string& ext) {
     BakeFlags s;
+    s.ext = ext;
     Poses given;
     if (py::isinstance<PoseSet>(poses))
         given = poses.cast<Poses>();
@@ -703,8 +705,21 @@ const RenderOption kRenderOptions[] = {
      }},
     {"times",
      [](RenderFlags& f, const py::handle& h) {
-         f.timing.times = times_text(h.cast<std::vector<double>>());
+         // A sequence of seconds, as write()'s times (a string would be taken apart).
+         if (py::isinstance<py::str>(h) || py::isinstance<py::bytes>(h))
+             throw InputError("times=" + std::string(py::repr(h)) +
+                              ": expected a sequence of seconds, one per keyframe");
+         try {
+             f.timing.times = times_text(h.cast<std::vector<double>>());
+         } catch (const py::cast_error&) {
+             throw InputError("times=" + std::string(py::repr(h)) +
+                              ": expected a sequence of seconds, one per keyframe");
+         }
      }},
+    {"times_file",
+     [](RenderFlags& f, const py::handle& h) { f.timing.times_file = path_string(h); }},
+    {"ext",
+     [](RenderFlags& f, const py::handle& h) { f.ext = option_value<std::string>(h, "ext"); }},
     {"frames",
      [](RenderFlags& f, const py::handle& h) {
          f.timing.frames = frames_text(py::reinterpret_borrow<py::object>(h));
@@ -927,7 +942,8 @@ contact sheet, a review page), through the same renderer plugin, and returns the
 `keybake render --json` prints, as a dict. poses: a keybake.Poses, or paths. Every other
 option is the render flag of its name: width=640 is --width 640, camera_distance=3 is
 --camera-distance 3, turntable=120, animate=True, label="{frame}", contact_sheet="sheet.png",
-fps, duration, times, frames as in bake(). None leaves an option out. Raises as write().)doc");
+fps, duration, times, frames as in bake(), times_file and ext as --times-file and --ext. None
+leaves an option out. Raises as write().)doc");
 #else
     m.attr("has_render") = false;
 #endif
@@ -937,11 +953,11 @@ fps, duration, times, frames as in bake(). None leaves an option out. Raises as 
           "cuda_block"_a = 256, "gltf_curve"_a = "sampled", "sparse"_a = "auto", "up"_a = "y",
           "compress"_a = false, "ascii"_a = false, "texture"_a = py::none(), "no_texture"_a = false,
           "overwrite"_a = true, "skip_existing"_a = false, "clean"_a = false, "dry_run"_a = false,
-          "quiet"_a = true,
+          "quiet"_a = true, "ext"_a = "",
           R"doc(
 Writes what `keybake bake POSES -o OUTPUT` writes with the same options (the same bytes), and
 returns the summary `keybake bake --json` prints, as a dict. poses: a keybake.Poses, or paths
-as for read_poses. Warnings are issued as UserWarning (quiet=False prints the CLI's messages
+as for read_poses (ext: the pose type read from folders, as --ext). Warnings are issued as UserWarning (quiet=False prints the CLI's messages
 on stderr instead). Raises keybake.InputError, keybake.UnavailableError, OSError; Ctrl-C
 raises KeyboardInterrupt and leaves no partial file.)doc");
 }

@@ -10,7 +10,7 @@ __version__: str
 has_cuda: bool
 schemes: list[str]
 
-PathLike = Union[str, os.PathLike[str]]
+PathLike = Union[str, bytes, os.PathLike[str]]
 Paths = Union[PathLike, Sequence[PathLike]]
 # "A:B" (either side may be empty), a frame number, (A, B) with either side None, range(A, B)
 FrameSelection = Union[None, str, int, tuple[Optional[int], Optional[int]], range]
@@ -127,6 +127,7 @@ def write(
     clean: bool = False,
     dry_run: bool = False,
     quiet: bool = True,
+    ext: str = "",
 ) -> dict[str, Any]: ...
 
 has_render: bool

@@ -208,8 +208,11 @@ def test_errors_carry_the_cli_messages(pose_dir, tmp_path):
     for call in (lambda: keybake.read_poses([]), lambda: keybake.write([], tmp_path / "a.glb")):
         with pytest.raises(keybake.InputError, match="no poses"):
             call()
-    # A bytes path is a path, as os.fsdecode reads it.
+    # A bytes path is a path, as os.fsdecode reads it; ext is --ext.
     assert keybake.read_poses(os.fsencode(str(pose_dir))).count == poses.count
+    assert keybake.write(pose_dir, tmp_path / "a.glb", dry_run=True, ext="ply")["frames"] > 0
+    with pytest.raises(keybake.InputError, match="--ext off"):
+        keybake.write(pose_dir, tmp_path / "a.glb", dry_run=True, ext="off")
     with pytest.raises(keybake.UnavailableError, match="--device cuda"):
         keybake.bake(poses, device="cuda")
     with pytest.raises(keybake.InputError, match="no such file|does not exist|not found"):

@@ -66,6 +66,16 @@ def test_render_options_are_checked(pose_dir, tmp_path):
     s = keybake.render(poses, tmp_path / "np" / "still.png", pose=0, width=np.int64(40), height=30)
     assert (s["width"], s["height"]) == (40, 30)
     shutil.rmtree(tmp_path / "np")
+    with pytest.raises(keybake.InputError, match="times='0,1': expected a sequence of seconds"):
+        keybake.render(poses, tmp_path / "f_%04d.png", times="0,1")
+    # --times-file and --ext by their Python names.
+    times = tmp_path.parent / "render_times.txt"
+    times.write_text("\n".join(str(0.1 * k) for k in range(poses.count)))
+    plan = keybake.render(pose_dir, tmp_path / "f_%04d.png", dry_run=True, times_file=times,
+                          ext="ply")
+    assert [k["time"] for k in plan["keyframes"]] == pytest.approx([0.1 * k for k in range(poses.count)])
+    with pytest.raises(keybake.InputError, match="--ext off"):
+        keybake.render(pose_dir, tmp_path / "f_%04d.png", dry_run=True, ext="off")
     with pytest.raises(keybake.InputError, match="--turntable"):
         keybake.render(poses, tmp_path / "f_%04d.png", turntable=0)
     with pytest.raises(keybake.InputError, match="anim.xyz"):
