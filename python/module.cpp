@@ -901,8 +901,11 @@ one's vertices and faces. Raises keybake.InputError naming the file and the prob
           "included): between two neighbours every weight is one polynomial in t");
     m.def(
         "degree",
-        [](const std::string& scheme, size_t keyframes) {
-            return scheme_degree(scheme_for(scheme), keyframes);
+        [](const std::string& scheme, long long keyframes) {
+            if (keyframes < 2)
+                throw InputError("keyframes " + std::to_string(keyframes) +
+                                 ": at least 2 keyframes are needed");
+            return scheme_degree(scheme_for(scheme), size_t(keyframes));
         },
         "scheme"_a, "keyframes"_a,
         "The highest degree in t of the scheme's weights on one piece (bezier: keyframes - 1)");

@@ -451,5 +451,9 @@ def test_segment_times_and_degree():
     assert keybake.segment_times("bezier2", keys) == [0.0, 0.4, 0.8]
     assert keybake.segment_times("linear", keys) == keys
     assert keybake.degree("catmull-rom", 5) == 3 and keybake.degree("bezier", 5) == 4
+    assert keybake.degree("bezier", keyframes=3) == 2
+    for bad in (-1, 1):
+        with pytest.raises(keybake.InputError, match="at least 2 keyframes"):
+            keybake.degree("bezier", bad)
     with pytest.raises(keybake.InputError, match="not greater than"):
         keybake.segment_times("linear", [0.0, 0.5, 0.2])
