@@ -42,8 +42,8 @@ using Poses = std::shared_ptr<PoseSet>;
 
 // ---- arguments -> the CLI's settings ------------------------------------------------------
 
-// A path argument: str or os.PathLike.
-// A str, bytes (decoded as the file system does: os.fsdecode) or os.PathLike path.
+// A path argument: a str, bytes (decoded as the file system does: os.fsdecode) or an
+// os.PathLike.
 std::string path_string(const py::handle& p) {
     return py::str(py::module_::import("os").attr("fsdecode")(p));
 }
@@ -802,12 +802,13 @@ texture coordinates. Make one with keybake.read_poses(paths) or Poses.from_array
 Poses from numpy data. positions: (poses, vertices, 3), any float or integer dtype, any
 layout (converted once to float32). faces: an (f, n) integer array (triangles: n = 3) or a
 sequence of index sequences (polygons of any size >= 3). colors: (vertices, 3|4) for every
-pose, or (poses, vertices, 3|4) to blend them, in 0..1 (uint8: 0..255, uint16: 0..65535). uvs: (vertices, 2), v up; or
-corner_uvs: (corners, 2), one per face corner in face order (Blender's UV layers, MeshLab's
-texcoord), split into per-vertex UVs at seams as the readers do (vertex_count grows). names: one
-per pose (messages and glTF target names; default pose_0, pose_1, ...). texture: the base
-colour image (PNG or JPEG) the outputs reference. Raises keybake.InputError for a wrong shape,
-a non-finite value or a face index out of range.)doc")
+pose, or (poses, vertices, 3|4) to blend them, in 0..1 (uint8: 0..255, uint16: 0..65535).
+uvs: (vertices, 2), v up; or corner_uvs: (corners, 2), one per face corner in face order
+(Blender's UV layers, MeshLab's texcoord), split into per-vertex UVs at seams as the readers
+do (vertex_count grows). names: one per pose (messages and glTF target names; default
+pose_0, pose_1, ...). texture: the base colour image (PNG or JPEG) the outputs reference.
+Raises keybake.InputError for a wrong shape, a non-finite value or a face index out of
+range.)doc")
         .def_property_readonly(
             "positions",
             [](py::object self) {
@@ -960,7 +961,8 @@ leaves an option out. Raises as write().)doc");
           R"doc(
 Writes what `keybake bake POSES -o OUTPUT` writes with the same options (the same bytes), and
 returns the summary `keybake bake --json` prints, as a dict. poses: a keybake.Poses, or paths
-as for read_poses (ext: the pose type read from folders, as --ext). Warnings are issued as UserWarning (quiet=False prints the CLI's messages
-on stderr instead). Raises keybake.InputError, keybake.UnavailableError, OSError; Ctrl-C
-raises KeyboardInterrupt and leaves no partial file.)doc");
+as for read_poses (ext: the pose type read from folders, as --ext). Warnings are issued as
+UserWarning (quiet=False prints the CLI's messages on stderr instead). Raises
+keybake.InputError, keybake.UnavailableError, OSError; Ctrl-C raises KeyboardInterrupt and
+leaves no partial file.)doc");
 }
