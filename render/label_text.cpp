@@ -136,13 +136,17 @@ int TextPainter::width(const std::string& text, int size) const {
     return ink(text, size).x1;  // from the baseline's left end to the right of the last ink
 }
 
-// The ink rows of "Agjy|": the font's usual ascent and descent at `size`.
+// The ink rows of "Agjy|": the font's usual ascent (-y0) and descent (y1) at `size`.
+TextPainter::Ink TextPainter::reference_ink(int size) const {
+    return ink("Agjy|", size);
+}
+
 int TextPainter::ascent(int size) const {
-    return -ink("Agjy|", size).y0;
+    return -reference_ink(size).y0;
 }
 
 int TextPainter::descent(int size) const {
-    return ink("Agjy|", size).y1;
+    return reference_ink(size).y1;
 }
 
 void TextPainter::draw(Image& image, int x, int baseline, const std::string& text, int size,
@@ -175,7 +179,8 @@ void TextPainter::draw_corner_label(Image& image, const std::string& text, Label
     if (text.empty()) return;
     if (size <= 0) size = label_size_for(image.height);
     const int margin = size / 2, pad = std::max(2, size / 4);
-    const int up = ascent(size), down = descent(size);
+    const Ink reference = reference_ink(size);  // once per label: it draws every frame
+    const int up = -reference.y0, down = reference.y1;
     const int w = width(text, size) + 2 * pad, h = up + down + 2 * pad;
     const bool right = corner == LabelCorner::top_right || corner == LabelCorner::bottom_right;
     const bool bottom = corner == LabelCorner::bottom_left || corner == LabelCorner::bottom_right;

@@ -58,6 +58,7 @@ private:
     template <class F>
     void each_glyph(const std::string& text, int size, F&& glyph) const;
     Ink ink(const std::string& text, int size) const;
+    Ink reference_ink(int size) const;
 
     std::string font_;
     std::shared_ptr<Face> face_;
