@@ -66,7 +66,7 @@ Image render_contact_sheet(GlThread& gl, const PoseSet& poses, const RenderMesh&
 
         std::string label = k < int(labels.size()) ? labels[k] : std::to_string(k);
         // Too wide: the name is cut in its middle and the time after its last space kept
-        // ("wa…_01 t=0.20"), when that fits.
+        // ("wa…01 t=0.20"), when that fits.
         const size_t space = label.rfind(' ');
         label = space != std::string::npos && space > 0
                     ? text.fit_middle(label.substr(0, space), size, s.cell_width - 4,

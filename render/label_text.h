@@ -43,7 +43,7 @@ public:
 
     // `text` cut at a character boundary with "…" appended so that it fits `max_width`.
     std::string fit(const std::string& text, int size, int max_width) const;
-    // `text` + `tail` fitted to `max_width` by cutting `text` in its middle ("wa…_01" + `tail`:
+    // `text` + `tail` fitted to `max_width` by cutting `text` in its middle ("wa…01" + `tail`:
     // names that differ at their end stay apart); when even "…" + `tail` is too wide, fit().
     std::string fit_middle(const std::string& text, int size, int max_width,
                            const std::string& tail) const;
